@@ -3,10 +3,20 @@
 //! Nothing here reads files or knows about time: parsers take bytes, planners take grids.
 //! See `ARCHITECTURE.md` at the repository root for how the pieces fit together.
 
+pub mod auction;
+pub mod comm;
+pub mod corridor;
 pub mod formats;
+pub mod frontier;
+pub mod fusion;
 pub mod grid;
 pub mod los;
 pub mod paths;
+pub mod planning_graph;
+pub mod plans;
+pub mod regions;
+pub mod sensing;
+pub mod utility;
 pub mod visibility;
 
 pub use grid::{Belief, BeliefGrid, Cell, Grid, GridError, GridGeometry, Truth, TruthGrid};
