@@ -6,6 +6,7 @@
 pub mod auction;
 pub mod comm;
 pub mod corridor;
+pub mod distance_field;
 pub mod formats;
 pub mod frontier;
 pub mod fusion;
