@@ -7,6 +7,7 @@ pub mod formats;
 pub mod grid;
 pub mod los;
 pub mod paths;
+pub mod scen;
 pub mod visibility;
 
 pub use grid::{Belief, BeliefGrid, Cell, Grid, GridError, GridGeometry, Truth, TruthGrid};
