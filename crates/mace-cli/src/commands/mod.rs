@@ -1,0 +1,33 @@
+//! The `mace` subcommands, one module each with an `Args` struct (clap derive) and a `run`
+//! function that writes its report to `out` and returns the exit status for success paths
+//! (failures are `Err`, classified by [`crate::error`]).
+
+pub mod map;
+pub mod maps;
+pub mod scen;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Every subcommand.
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// List the maps shipped inside the binary.
+    Maps(maps::Args),
+    /// Inspect a map (`mace map show`).
+    Map(map::Args),
+    /// Check a MovingAI scenario file's optimal path lengths on a map.
+    Scen(scen::Args),
+}
+
+/// Runs `command`, writing its report to `out`.
+///
+/// # Errors
+/// Whatever the command reports; see [`crate::error`] for the exit statuses.
+pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
+    match command {
+        Command::Maps(args) => maps::run(args, out),
+        Command::Map(args) => map::run(args, out),
+        Command::Scen(args) => scen::run(args, out),
+    }
+}
