@@ -16,6 +16,7 @@ pub mod paths;
 pub mod planning_graph;
 pub mod plans;
 pub mod regions;
+pub mod scen;
 pub mod sensing;
 pub mod utility;
 pub mod visibility;
