@@ -1,0 +1,339 @@
+//! Simulation parameters: one plain struct per concern, every field documented with its unit
+//! and default, unknown fields rejected by name (`deny_unknown_fields`), validated once so the
+//! step loop cannot fail.
+//!
+//! A YAML config file holds a [`SimConfig`]; fields left out take their defaults. A map that
+//! comes without a config gets [`SimConfig::scaled_for`]: the defaults are tuned for a
+//! 250 m map and time- and length-like parameters scale with the map's diagonal, as the
+//! paper scales `Δc`, `δ`, the weights and the clustering parameters per map.
+
+use mace_core::comm::CommModel;
+use mace_core::utility::{FrontierWeights, RegionWeights};
+use serde::{Deserialize, Serialize};
+
+/// Every parameter of a trial.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    /// Number of robots. Default 3.
+    pub team_size: usize,
+    /// LiDAR range, metres. Default 200 (the paper's).
+    pub lidar_range_m: f64,
+    /// Range of the information-gain ray cast that scores frontiers, metres. Default 60.
+    /// The cost of one gain evaluation grows with its square; the term only ranks frontiers
+    /// against each other, so a shorter range than the LiDAR keeps planning cheap. Set it to
+    /// `lidar_range_m` for the literal definition.
+    pub gain_range_m: f64,
+    /// Communication model (`model: line_of_sight | disk | attenuation` plus its fields).
+    /// Default line of sight with a 200 m range.
+    pub comm: CommModel,
+    /// Relay through teammates: a subteam is a connected component of the link graph.
+    /// `false` exchanges only over direct links (Algorithm 1 as written). Default true.
+    pub multi_hop: bool,
+    /// Robot speed, metres per step. Default 1.
+    pub speed_m_per_step: f64,
+    /// Duration of one step, seconds (only for log timestamps). Default 1.
+    pub step_duration_s: f64,
+    /// Stop when shared coverage (explorable cells known free by every robot) reaches this
+    /// fraction. Default 0.99.
+    pub coverage_target: f64,
+    /// Give up after this many steps; the trial is then marked unfinished. Default 20000.
+    pub max_steps: u64,
+    /// Frontier extraction.
+    pub frontier: FrontierConfig,
+    /// Exploration regions and default exploration.
+    pub exploration: ExplorationConfig,
+    /// Communication windows (MACE) and meetings (Rendezvous).
+    pub windows: WindowConfig,
+    /// MACE's orienteering planner.
+    pub vop: VopConfig,
+}
+
+/// How frontier cells are grouped into frontiers (SPEC §3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FrontierConfig {
+    /// Groups of fewer frontier cells are ignored (used only when no larger group is left).
+    /// Default 4.
+    pub min_cells: usize,
+    /// Groups longer than this are split, metres. Default 20.
+    pub max_extent_m: f64,
+    /// A target whose cell stops being a frontier cell is moved to the nearest frontier cell
+    /// within this distance of it (the frontier receded as it was approached); with none
+    /// there, the target is dropped and the robot replans. Metres. Default 4.
+    pub track_radius_m: f64,
+    /// A dropped target (no progress possible) is not picked again for this many steps.
+    /// Default 50.
+    pub blacklist_steps: u64,
+}
+
+/// Default exploration: regions, utilities, re-auction triggers (SPEC §4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ExplorationConfig {
+    /// Frontiers whose representatives lie within this distance form one region, metres.
+    /// Default 40.
+    pub region_radius_m: f64,
+    /// `d_f`: a robot re-picks its region when no frontier lies within this distance of the
+    /// region point, metres. Default 30.
+    pub region_done_radius_m: f64,
+    /// `Δm`: a subteam re-auctions regions (and MACE reschedules windows) when its fused map
+    /// differs from the map at its last region update by more than this many cells.
+    /// Default 400.
+    pub map_change_cells: usize,
+    /// Region utility weights `α_d, α_g, α_s`.
+    pub region_weights: RegionWeights,
+    /// Frontier utility weights `β_d, β_g, β_r, β_s`.
+    pub frontier_weights: FrontierWeights,
+}
+
+/// Communication windows and meetings (SPEC §6, §7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WindowConfig {
+    /// `Δc`: steps from an encounter to the next communication window (MACE), and steps of
+    /// exploration between whole-team meetings (Rendezvous). Default 150.
+    pub interval_steps: u64,
+    /// `δ`: a MACE robot starts communication-aware planning this many steps before a
+    /// window. Default 60.
+    pub lookahead_steps: u64,
+    /// `Δt_slack`: a corridor reachable within the budget plus this many steps is still
+    /// pursued when no exploring route fits. Default 20.
+    pub slack_steps: u64,
+    /// How long a MACE robot waits at a communication point for its teammate, steps
+    /// (∝ `Δt_slack`). Default 20.
+    pub wait_steps: u64,
+    /// Missed windows with a teammate before a mandatory rendezvous (a per-pair offset of
+    /// 0, 1, 2, … is added so no robot owes two meetings at once). Default 2.
+    pub missed_limit: u32,
+    /// How long robots wait at a mandatory rendezvous, steps. Default 80.
+    pub forced_wait_steps: u64,
+    /// How long a Rendezvous robot waits at the meeting point for the rest of the team
+    /// after the meeting time, steps. Default 80.
+    pub meeting_timeout_steps: u64,
+    /// Graph lattice spacing for `G_move` / `G_comm`, metres. Default 5.
+    pub graph_spacing_m: f64,
+    /// At most this many cells are sampled along a corridor `C_ij`. Default 12.
+    pub corridor_max_cells: usize,
+}
+
+/// The orienteering detour planner (SPEC §6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VopConfig {
+    /// Frontiers offered to the solver (the best by prize among those that fit the budget
+    /// on their own). Default 25.
+    pub max_frontiers: usize,
+    /// Corridor cells tried as sinks (the nearest to the robot). Default 3.
+    pub max_sinks: usize,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            team_size: 3,
+            lidar_range_m: 200.0,
+            gain_range_m: 60.0,
+            comm: CommModel::LineOfSight { range_m: 200.0 },
+            multi_hop: true,
+            speed_m_per_step: 1.0,
+            step_duration_s: 1.0,
+            coverage_target: 0.99,
+            max_steps: 20_000,
+            frontier: FrontierConfig::default(),
+            exploration: ExplorationConfig::default(),
+            windows: WindowConfig::default(),
+            vop: VopConfig::default(),
+        }
+    }
+}
+
+impl Default for FrontierConfig {
+    fn default() -> Self {
+        Self { min_cells: 4, max_extent_m: 20.0, track_radius_m: 4.0, blacklist_steps: 50 }
+    }
+}
+
+impl Default for ExplorationConfig {
+    fn default() -> Self {
+        Self {
+            region_radius_m: 40.0,
+            region_done_radius_m: 30.0,
+            map_change_cells: 400,
+            region_weights: RegionWeights::default(),
+            frontier_weights: FrontierWeights::default(),
+        }
+    }
+}
+
+impl Default for WindowConfig {
+    fn default() -> Self {
+        Self {
+            interval_steps: 150,
+            lookahead_steps: 60,
+            slack_steps: 20,
+            wait_steps: 20,
+            missed_limit: 2,
+            forced_wait_steps: 80,
+            meeting_timeout_steps: 80,
+            graph_spacing_m: 5.0,
+            corridor_max_cells: 12,
+        }
+    }
+}
+
+impl Default for VopConfig {
+    fn default() -> Self {
+        Self { max_frontiers: 25, max_sinks: 3 }
+    }
+}
+
+/// A config value that cannot work, named by its YAML path.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("config field `{field}`: {problem}")]
+pub struct ConfigError {
+    /// Dotted path of the field, e.g. `windows.lookahead_steps`.
+    pub field: String,
+    /// What is wrong with it.
+    pub problem: String,
+}
+
+/// The size of the map the defaults are tuned for (the 250 m x 250 m maze), metres.
+pub const REFERENCE_EXTENT_M: [f64; 2] = [250.0, 250.0];
+
+impl SimConfig {
+    /// Parses a YAML config. Unknown fields are rejected with their name; the error carries
+    /// serde_yaml's line and column.
+    pub fn from_yaml(text: &str) -> Result<Self, ConfigError> {
+        let cfg: SimConfig = serde_yaml::from_str(text).map_err(|e| {
+            let at = e.location().map(|l| format!("line {}, column {}: ", l.line(), l.column()));
+            ConfigError { field: "(yaml)".into(), problem: format!("{}{e}", at.unwrap_or_default()) }
+        })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// The config as YAML (every field, resolved).
+    pub fn to_yaml(&self) -> String {
+        serde_yaml::to_string(self).unwrap_or_default()
+    }
+
+    /// Defaults scaled to a map of `extent_m = [width, height]` metres: lengths and times
+    /// (`Δc`, `δ`, slack, waits, region radii, `Δm`) grow with the map diagonal relative to
+    /// the 250 m reference, as the paper adjusts them per map.
+    pub fn scaled_for(extent_m: [f64; 2]) -> Self {
+        let reference = REFERENCE_EXTENT_M[0].hypot(REFERENCE_EXTENT_M[1]);
+        let k = (extent_m[0].hypot(extent_m[1]) / reference).clamp(0.2, 10.0);
+        let mut c = SimConfig::default();
+        let steps = |v: u64| ((v as f64) * k).round().max(1.0) as u64;
+        c.windows.interval_steps = steps(c.windows.interval_steps);
+        c.windows.lookahead_steps = steps(c.windows.lookahead_steps);
+        c.windows.slack_steps = steps(c.windows.slack_steps);
+        c.windows.wait_steps = steps(c.windows.wait_steps);
+        c.windows.forced_wait_steps = steps(c.windows.forced_wait_steps);
+        c.windows.meeting_timeout_steps = steps(c.windows.meeting_timeout_steps);
+        c.exploration.region_radius_m *= k;
+        c.exploration.region_done_radius_m *= k;
+        c.exploration.map_change_cells = ((c.exploration.map_change_cells as f64) * k * k).round() as usize;
+        c.max_steps = steps(c.max_steps).max(1000);
+        c
+    }
+
+    /// Checks every field once; the simulation relies on this.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let err = |field: &str, problem: String| Err(ConfigError { field: field.into(), problem });
+        let pos = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 { Ok(()) } else { err(field, format!("must be a positive number, got {v}")) }
+        };
+        let nonneg = |field: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 { Ok(()) } else { err(field, format!("must be zero or positive, got {v}")) }
+        };
+        if !(1..=64).contains(&self.team_size) {
+            return err("team_size", format!("must be between 1 and 64, got {}", self.team_size));
+        }
+        pos("lidar_range_m", self.lidar_range_m)?;
+        pos("gain_range_m", self.gain_range_m)?;
+        self.comm.validate().map_err(|p| ConfigError { field: "comm".into(), problem: p })?;
+        pos("speed_m_per_step", self.speed_m_per_step)?;
+        pos("step_duration_s", self.step_duration_s)?;
+        if !(self.coverage_target > 0.0 && self.coverage_target <= 1.0) {
+            return err("coverage_target", format!("must be in (0, 1], got {}", self.coverage_target));
+        }
+        if self.max_steps == 0 {
+            return err("max_steps", "must be at least 1".into());
+        }
+        pos("frontier.max_extent_m", self.frontier.max_extent_m)?;
+        nonneg("frontier.track_radius_m", self.frontier.track_radius_m)?;
+        pos("exploration.region_radius_m", self.exploration.region_radius_m)?;
+        nonneg("exploration.region_done_radius_m", self.exploration.region_done_radius_m)?;
+        let rw = &self.exploration.region_weights;
+        for (f, v) in [("distance", rw.distance), ("gain", rw.gain), ("spread", rw.spread)] {
+            nonneg(&format!("exploration.region_weights.{f}"), v)?;
+        }
+        let fw = &self.exploration.frontier_weights;
+        for (f, v) in [("distance", fw.distance), ("gain", fw.gain), ("alignment", fw.alignment), ("spread", fw.spread)] {
+            nonneg(&format!("exploration.frontier_weights.{f}"), v)?;
+        }
+        if self.windows.interval_steps == 0 {
+            return err("windows.interval_steps", "must be at least 1".into());
+        }
+        if self.windows.lookahead_steps > self.windows.interval_steps {
+            return err(
+                "windows.lookahead_steps",
+                format!("must not exceed windows.interval_steps ({})", self.windows.interval_steps),
+            );
+        }
+        pos("windows.graph_spacing_m", self.windows.graph_spacing_m)?;
+        if self.windows.corridor_max_cells < 2 {
+            return err("windows.corridor_max_cells", "must be at least 2".into());
+        }
+        if self.vop.max_sinks == 0 {
+            return err("vop.max_sinks", "must be at least 1".into());
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_round_trip_through_yaml() {
+        let c = SimConfig::default();
+        assert_eq!(SimConfig::from_yaml(&c.to_yaml()).unwrap(), c);
+        let partial = SimConfig::from_yaml("team_size: 5\nwindows:\n  interval_steps: 300\n").unwrap();
+        assert_eq!(partial.team_size, 5);
+        assert_eq!(partial.windows.interval_steps, 300);
+        assert_eq!(partial.windows.lookahead_steps, 60);
+    }
+
+    #[test]
+    fn unknown_fields_are_named() {
+        let e = SimConfig::from_yaml("team_size: 3\nlidar_rnage_m: 5\n").unwrap_err();
+        assert!(e.to_string().contains("lidar_rnage_m"), "{e}");
+        assert!(e.to_string().contains("line 2"), "{e}");
+        let e = SimConfig::from_yaml("windows:\n  lookahed: 5\n").unwrap_err();
+        assert!(e.to_string().contains("lookahed"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let e = SimConfig::from_yaml("windows:\n  interval_steps: 10\n  lookahead_steps: 20\n").unwrap_err();
+        assert_eq!(e.field, "windows.lookahead_steps");
+        let e = SimConfig::from_yaml("comm:\n  model: disk\n  range_m: -3\n").unwrap_err();
+        assert_eq!(e.field, "comm");
+        let e = SimConfig::from_yaml("coverage_target: 1.5\n").unwrap_err();
+        assert_eq!(e.field, "coverage_target");
+    }
+
+    #[test]
+    fn scaling_follows_the_diagonal() {
+        let c = SimConfig::scaled_for([500.0, 500.0]);
+        let k = 500f64.hypot(500.0) / 250f64.hypot(250.0);
+        assert_eq!(c.windows.interval_steps, (150.0 * k).round() as u64);
+        assert!((c.exploration.region_radius_m - 40.0 * k).abs() < 1e-9);
+        assert!(c.validate().is_ok());
+        assert_eq!(SimConfig::scaled_for([250.0, 250.0]), SimConfig::default());
+    }
+}

@@ -1,0 +1,120 @@
+//! A per-robot cache of information gains, so a frontier's gain is ray-cast again only when
+//! the belief around it has changed.
+//!
+//! The map is divided into square tiles; each tile remembers the robot's journal length at
+//! the last change inside it. A cached gain computed at journal length `L` is still exact
+//! when no tile within gain range of its point changed after `L` (the gain ray cast sees
+//! nothing outside that range). Lookups are by cell index in a `HashMap` that is never
+//! iterated, so the cache returns exactly what a fresh ray cast would and cannot change a
+//! decision.
+
+use mace_core::grid::{BeliefGrid, Cell, GridGeometry};
+use mace_core::sensing::information_gain;
+use mace_core::visibility::FovScratch;
+use std::collections::HashMap;
+
+const TILE: u32 = 16;
+const MAX_ENTRIES: usize = 1 << 14;
+
+/// Cached gains of one robot.
+#[derive(Debug, Clone)]
+pub struct GainCache {
+    range_cells: f64,
+    width: u32,
+    tiles_w: u32,
+    tiles_h: u32,
+    tile_stamp: Vec<u32>,
+    entries: HashMap<u32, (u32, u32)>,
+    /// Gains ray-cast.
+    pub computed: u64,
+    /// Gains served from the cache.
+    pub hits: u64,
+}
+
+impl GainCache {
+    /// An empty cache for gains with a ray-cast range of `range_cells`.
+    pub fn new(geom: &GridGeometry, range_cells: f64) -> Self {
+        let tiles_w = geom.width().div_ceil(TILE);
+        let tiles_h = geom.height().div_ceil(TILE);
+        Self {
+            range_cells,
+            width: geom.width(),
+            tiles_w,
+            tiles_h,
+            tile_stamp: vec![0; (tiles_w * tiles_h) as usize],
+            entries: HashMap::new(),
+            computed: 0,
+            hits: 0,
+        }
+    }
+
+    /// Records that cell `idx` changed when the journal reached length `stamp`.
+    #[inline]
+    pub fn touch(&mut self, idx: usize, stamp: u32) {
+        let (x, y) = (idx as u32 % self.width, idx as u32 / self.width);
+        self.tile_stamp[((y / TILE) * self.tiles_w + x / TILE) as usize] = stamp;
+    }
+
+    /// The gain at `pos` for `belief`, whose journal has length `stamp`.
+    ///
+    /// # Complexity
+    /// `O((range / 16)²)` tile checks on a hit; one gain ray cast on a miss.
+    pub fn gain(&mut self, belief: &BeliefGrid, pos: Cell, stamp: u32, fov: &mut FovScratch) -> f64 {
+        let idx = belief.geometry().idx(pos) as u32;
+        if let Some(&(g, at)) = self.entries.get(&idx)
+            && !self.changed_since(pos, at)
+        {
+            self.hits += 1;
+            return f64::from(g);
+        }
+        let g = information_gain(belief, pos, self.range_cells, fov);
+        self.computed += 1;
+        if self.entries.len() >= MAX_ENTRIES {
+            self.entries.clear();
+        }
+        self.entries.insert(idx, (g, stamp));
+        f64::from(g)
+    }
+
+    fn changed_since(&self, pos: Cell, at: u32) -> bool {
+        let r = self.range_cells.ceil() as i64;
+        let t = i64::from(TILE);
+        let tx0 = ((i64::from(pos.x) - r).max(0) / t) as u32;
+        let ty0 = ((i64::from(pos.y) - r).max(0) / t) as u32;
+        let tx1 = (((i64::from(pos.x) + r) / t) as u32).min(self.tiles_w - 1);
+        let ty1 = (((i64::from(pos.y) + r) / t) as u32).min(self.tiles_h - 1);
+        (ty0..=ty1).any(|ty| (tx0..=tx1).any(|tx| self.tile_stamp[(ty * self.tiles_w + tx) as usize] > at))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mace_core::grid::Belief;
+
+    #[test]
+    fn cache_is_exact() {
+        let geom = GridGeometry::new(64, 64, 1.0, [0.0, 0.0]).unwrap();
+        let mut b = BeliefGrid::unknown(geom);
+        let mut cache = GainCache::new(&geom, 10.0);
+        let mut fov = FovScratch::new();
+        let p = Cell::new(10, 10);
+        b.set(geom.idx(p), Belief::Free);
+        cache.touch(geom.idx(p), 1);
+        let g1 = cache.gain(&b, p, 1, &mut fov);
+        assert_eq!(cache.gain(&b, p, 1, &mut fov), g1);
+        assert_eq!(cache.hits, 1);
+        // A change far away keeps the entry; a change in range invalidates it.
+        let far = geom.idx(Cell::new(60, 60));
+        b.set(far, Belief::Occupied);
+        cache.touch(far, 2);
+        assert_eq!(cache.gain(&b, p, 2, &mut fov), g1);
+        let near = geom.idx(Cell::new(12, 10));
+        b.set(near, Belief::Occupied);
+        cache.touch(near, 3);
+        let g3 = cache.gain(&b, p, 3, &mut fov);
+        assert_eq!(g3, f64::from(information_gain(&b, p, 10.0, &mut fov)));
+        assert!(g3 < g1);
+        assert_eq!(cache.computed, 2);
+    }
+}

@@ -1,0 +1,254 @@
+//! Trial metrics (SPEC §8): coverage kept incrementally, per-step records and the per-trial
+//! result.
+//!
+//! Coverage is measured against the **explorable** cells (free cells connected to the start
+//! cell). [`Coverage`] counts, for each explorable cell, how many robots know it free, so the
+//! union (global coverage) and the intersection (shared coverage) change in `O(1)` per cell
+//! learned instead of a scan of the map every step.
+
+use mace_core::grid::{Cell, GridGeometry, NEIGHBORS_8, TruthGrid};
+
+/// The explorable cells of a trial and how many robots know each one free.
+#[derive(Debug, Clone)]
+pub struct Coverage {
+    explorable: Vec<bool>,
+    n_explorable: usize,
+    known_by: Vec<u8>,
+    team_size: u8,
+    union: usize,
+    shared: usize,
+    per_robot: Vec<usize>,
+}
+
+/// Flood fill over free cells from `start` (8-connected, no corner cutting), calling
+/// `claim(idx)` for each cell reached; `claim` returns false for cells already taken.
+fn flood(truth: &TruthGrid, start: usize, stack: &mut Vec<usize>, mut claim: impl FnMut(usize) -> bool) {
+    let geom = truth.geometry();
+    stack.clear();
+    if claim(start) {
+        stack.push(start);
+    }
+    while let Some(i) = stack.pop() {
+        let c = geom.cell(i);
+        for (k, &(dx, dy)) in NEIGHBORS_8.iter().enumerate() {
+            let n = Cell::new(c.x + dx, c.y + dy);
+            if !truth.is_free(n) {
+                continue;
+            }
+            if k >= 4 && !(truth.is_free(Cell::new(c.x + dx, c.y)) && truth.is_free(Cell::new(c.x, c.y + dy))) {
+                continue;
+            }
+            let ni = geom.idx(n);
+            if claim(ni) {
+                stack.push(ni);
+            }
+        }
+    }
+}
+
+/// Free cells connected to `start` (8-connected, no corner cutting), as a mask.
+///
+/// # Complexity
+/// `O(map)` once per trial.
+pub fn explorable_mask(truth: &TruthGrid, start: Cell) -> Vec<bool> {
+    let geom = truth.geometry();
+    let mut mask = vec![false; geom.len()];
+    if let Some(s) = geom.try_idx(start).filter(|_| truth.is_free(start)) {
+        flood(truth, s, &mut Vec::new(), |i| !std::mem::replace(&mut mask[i], true));
+    }
+    mask
+}
+
+/// The free cells of the largest connected free component, ascending (ties: the component
+/// containing the lowest cell index). Start cells are sampled from it.
+///
+/// # Complexity
+/// `O(map)`: one labelling pass.
+pub fn largest_component(truth: &TruthGrid) -> Vec<u32> {
+    let geom: &GridGeometry = truth.geometry();
+    let mut label = vec![u32::MAX; geom.len()];
+    let mut stack = Vec::new();
+    let (mut best, mut best_len) = (u32::MAX, 0usize);
+    let mut n_labels = 0u32;
+    for i in 0..geom.len() {
+        if label[i] != u32::MAX || !truth.is_free(geom.cell(i)) {
+            continue;
+        }
+        let mut len = 0usize;
+        flood(truth, i, &mut stack, |j| {
+            if label[j] == u32::MAX {
+                label[j] = n_labels;
+                len += 1;
+                true
+            } else {
+                false
+            }
+        });
+        if len > best_len {
+            best_len = len;
+            best = n_labels;
+        }
+        n_labels += 1;
+    }
+    (0..geom.len() as u32).filter(|&i| best != u32::MAX && label[i as usize] == best).collect()
+}
+
+impl Coverage {
+    /// Counters for a team of `team_size` starting from `start`.
+    pub fn new(truth: &TruthGrid, start: Cell, team_size: usize) -> Self {
+        let explorable = explorable_mask(truth, start);
+        let n_explorable = explorable.iter().filter(|&&e| e).count();
+        Self {
+            known_by: vec![0; explorable.len()],
+            explorable,
+            n_explorable,
+            team_size: team_size as u8,
+            union: 0,
+            shared: 0,
+            per_robot: vec![0; team_size],
+        }
+    }
+
+    /// Robot `robot` now knows cell `idx` free. Must be called once per robot and cell.
+    #[inline]
+    pub fn on_known_free(&mut self, robot: usize, idx: usize) {
+        if !self.explorable[idx] {
+            return;
+        }
+        self.per_robot[robot] += 1;
+        self.known_by[idx] += 1;
+        if self.known_by[idx] == 1 {
+            self.union += 1;
+        }
+        if self.known_by[idx] == self.team_size {
+            self.shared += 1;
+        }
+    }
+
+    /// Number of explorable cells.
+    pub fn explorable_count(&self) -> usize {
+        self.n_explorable
+    }
+
+    /// Whether a cell is explorable.
+    pub fn is_explorable(&self, idx: usize) -> bool {
+        self.explorable[idx]
+    }
+
+    /// Fraction of explorable cells known free by at least one robot.
+    pub fn global(&self) -> f64 {
+        self.union as f64 / self.n_explorable.max(1) as f64
+    }
+
+    /// Fraction of explorable cells known free by every robot.
+    pub fn shared(&self) -> f64 {
+        self.shared as f64 / self.n_explorable.max(1) as f64
+    }
+
+    /// Fraction of explorable cells robot `k` knows free.
+    pub fn robot(&self, k: usize) -> f64 {
+        self.per_robot[k] as f64 / self.n_explorable.max(1) as f64
+    }
+}
+
+/// Coverage after one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    /// The step (1-based: the state after `step` steps).
+    pub step: u64,
+    /// Global coverage (union).
+    pub global: f32,
+    /// Shared coverage (intersection).
+    pub shared: f32,
+}
+
+/// Counters of communication events over a trial.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct CommStats {
+    /// Link-up events (a pair coming into communication).
+    pub link_ups: u32,
+    /// Exchanges that changed at least one belief.
+    pub exchanges: u32,
+    /// Region auctions triggered by a changed fused map.
+    pub region_updates: u32,
+    /// Windows that came due (MACE), counted once per pair.
+    pub windows_scheduled: u32,
+    /// Windows pursued by a robot that reached the corridor or its teammate in time,
+    /// counted per robot.
+    pub windows_attended: u32,
+    /// Windows in which the pair communicated, once per pair.
+    pub windows_successful: u32,
+    /// Windows that closed without contact, once per pair.
+    pub windows_missed: u32,
+    /// Mandatory rendezvous started, once per pair.
+    pub forced_rendezvous: u32,
+    /// Whole-team meetings held (Rendezvous).
+    pub meetings: u32,
+}
+
+/// The outcome of one trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialResult {
+    /// Map name.
+    pub map: String,
+    /// Strategy name.
+    pub strategy: crate::Strategy,
+    /// Seed.
+    pub seed: u64,
+    /// The team's start cell.
+    pub start: Cell,
+    /// Whether shared coverage reached the target before `max_steps`.
+    pub finished: bool,
+    /// Steps taken (the finish step when finished).
+    pub steps: u64,
+    /// Global coverage at the end.
+    pub global_coverage: f64,
+    /// Shared coverage at the end.
+    pub shared_coverage: f64,
+    /// Distance per robot, metres.
+    pub distance_m: Vec<f64>,
+    /// Communication counters.
+    pub comm: CommStats,
+    /// Coverage after every step.
+    pub progress: Vec<StepRecord>,
+    /// Wall-clock seconds spent choosing targets (all robots). Not deterministic: excluded
+    /// from equality checks between runs.
+    pub planner_s: f64,
+    /// Wall-clock seconds for the whole trial. Not deterministic either.
+    pub wall_s: f64,
+}
+
+impl TrialResult {
+    /// The result without its wall-clock fields, for comparing runs.
+    pub fn deterministic_part(&self) -> TrialResult {
+        TrialResult { planner_s: 0.0, wall_s: 0.0, ..self.clone() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mace_core::formats::movingai;
+
+    #[test]
+    fn explorable_respects_corner_cutting() {
+        let t = movingai::parse("type octile\nheight 3\nwidth 3\nmap\n.@.\n@.@\n...\n").unwrap();
+        let m = explorable_mask(&t, Cell::new(0, 0));
+        assert_eq!(m.iter().filter(|&&x| x).count(), 1, "(0,0) is sealed by corners");
+        let m = explorable_mask(&t, Cell::new(1, 1));
+        assert_eq!(m.iter().filter(|&&x| x).count(), 4);
+        assert_eq!(largest_component(&t).len(), 4);
+    }
+
+    #[test]
+    fn union_and_intersection() {
+        let t = movingai::parse("type octile\nheight 1\nwidth 4\nmap\n....\n").unwrap();
+        let mut c = Coverage::new(&t, Cell::new(0, 0), 2);
+        c.on_known_free(0, 0);
+        c.on_known_free(0, 1);
+        c.on_known_free(1, 1);
+        assert_eq!(c.global(), 0.5);
+        assert_eq!(c.shared(), 0.25);
+        assert_eq!(c.robot(1), 0.25);
+    }
+}

@@ -1,0 +1,201 @@
+//! One robot's state, exactly what Algorithm 1 keeps: belief `m_i`, the map at its last
+//! region update `m_prev`, target `τ_i` and path `π_i`, stored plans `p^(i)`, and per
+//! teammate `j` the window time `t_c_ij`, missed count, corridor `C_ij` and last contact —
+//! plus the waiting state at a communication point and the bookkeeping that keeps updates
+//! incremental (the journal of learned cells, the frontier tracker, the gain cache).
+
+use crate::gain_cache::GainCache;
+use mace_core::frontier::{Frontier, FrontierTracker};
+use mace_core::grid::{Belief, BeliefGrid, Cell, GridGeometry};
+use mace_core::plans::PlanTable;
+
+/// What a target is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetKind {
+    /// A frontier picked by default exploration.
+    Frontier,
+    /// A frontier on a MACE detour route towards teammate `j`'s corridor.
+    Detour {
+        /// The teammate.
+        teammate: usize,
+    },
+    /// A point of `C_ij`, to meet teammate `j` there.
+    CommPoint {
+        /// The teammate.
+        teammate: usize,
+    },
+    /// The Rendezvous meeting point.
+    Meeting,
+}
+
+impl TargetKind {
+    /// Whether the target is a frontier (tracked and dropped like one).
+    pub fn is_frontier(self) -> bool {
+        matches!(self, TargetKind::Frontier | TargetKind::Detour { .. })
+    }
+}
+
+/// `τ_i`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Target {
+    /// The cell to reach.
+    pub cell: Cell,
+    /// Why.
+    pub kind: TargetKind,
+}
+
+/// Robot `i`'s view of its schedule with teammate `j` (MACE). Both robots of a pair hold
+/// equal copies: they are set together at an encounter and advanced by the same rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairWindow {
+    /// `t_c_ij`: the step of the next communication window.
+    pub t_c: u64,
+    /// `missed_ij`: windows passed without contact since the last encounter.
+    pub missed: u32,
+    /// `C_ij`: cells where both robots are sure to be in communication (empty until the
+    /// first encounter that computes one).
+    pub corridor: Vec<Cell>,
+    /// Last step at which the two were in communication.
+    pub last_contact: u64,
+    /// Whether robot `i` went for this window (took a detour, a slack route or a forced
+    /// rendezvous); counted as attended when the window closes.
+    pub pursued: bool,
+}
+
+/// A robot standing at a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Wait {
+    /// The teammate it waits for.
+    pub teammate: usize,
+    /// Last step it will wait.
+    pub until: u64,
+}
+
+/// Per-robot counters that end up in the trial result.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RobotStats {
+    /// Distance driven, metres.
+    pub distance_m: f64,
+    /// Windows this robot pursued and was at the corridor (or in contact) for.
+    pub windows_attended: u32,
+    /// Times it planned a target.
+    pub plans: u32,
+    /// Orienteering solves.
+    pub vop_solves: u32,
+}
+
+/// One robot.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// Index in the team.
+    pub id: usize,
+    /// Current cell (true position; localisation is perfect).
+    pub pos: Cell,
+    /// `m_i`.
+    pub belief: BeliefGrid,
+    /// Every cell of `belief` that became known, in order: the robot's knowledge is exactly
+    /// these cells, so an exchange only needs the part a teammate has not seen yet.
+    pub journal: Vec<u32>,
+    /// `synced[j]`: how much of robot `j`'s journal has been fused into this belief.
+    pub synced: Vec<usize>,
+    /// Frontier cells of `belief`, kept incrementally.
+    pub frontiers: FrontierTracker,
+    /// `m_prev` as a journal length: the map changed by `journal.len() − map_at_update`
+    /// cells since the last region update.
+    pub map_at_update: usize,
+    /// `τ_i`.
+    pub target: Option<Target>,
+    /// `π_i`: cells from the current position to the target.
+    pub path: Vec<Cell>,
+    /// Index in `path` of the next cell to enter.
+    pub path_next: usize,
+    /// Unspent movement carried to the next step, cells.
+    pub carry_cells: f64,
+    /// `p^(i)`: plans of every robot, its own included.
+    pub plans: PlanTable,
+    /// Schedule with each teammate (index = teammate; its own entry is unused).
+    pub windows: Vec<PairWindow>,
+    /// Waiting at a communication point.
+    pub wait: Option<Wait>,
+    /// Targets dropped recently, with the step until which they stay excluded.
+    pub blacklist: Vec<(Cell, u64)>,
+    /// No reachable frontier is left: the robot holds still (it still exchanges).
+    pub done: bool,
+    /// Cached information gains.
+    pub gains: GainCache,
+    /// Frontiers and region points of its last planning (for logs).
+    pub last_frontiers: Vec<Frontier>,
+    /// Region points of its last planning (for logs).
+    pub last_regions: Vec<Cell>,
+    /// Counters.
+    pub stats: RobotStats,
+}
+
+impl Robot {
+    /// A robot at `pos` knowing nothing, in a team of `team_size`, with `interval` as `Δc`.
+    pub fn new(id: usize, team_size: usize, pos: Cell, geom: &GridGeometry, interval: u64, gain_range_cells: f64) -> Self {
+        Self {
+            id,
+            pos,
+            belief: BeliefGrid::unknown(*geom),
+            journal: Vec::new(),
+            synced: vec![0; team_size],
+            frontiers: FrontierTracker::new(geom),
+            map_at_update: 0,
+            target: None,
+            path: Vec::new(),
+            path_next: 0,
+            carry_cells: 0.0,
+            plans: PlanTable::new(team_size),
+            windows: (0..team_size)
+                .map(|_| PairWindow { t_c: interval, missed: 0, corridor: Vec::new(), last_contact: 0, pursued: false })
+                .collect(),
+            wait: None,
+            blacklist: Vec::new(),
+            done: false,
+            gains: GainCache::new(geom, gain_range_cells),
+            last_frontiers: Vec::new(),
+            last_regions: Vec::new(),
+            stats: RobotStats::default(),
+        }
+    }
+
+    /// Cells learned since the last region update.
+    pub fn map_change(&self) -> usize {
+        self.journal.len() - self.map_at_update
+    }
+
+    /// Clears the target and path.
+    pub fn clear_target(&mut self) {
+        self.target = None;
+        self.path.clear();
+        self.path_next = 0;
+    }
+
+    /// Sets a target with its path (`path[0]` must be the current position).
+    pub fn set_target(&mut self, target: Target, path: &[Cell]) {
+        self.target = Some(target);
+        self.path.clear();
+        self.path.extend_from_slice(path);
+        self.path_next = usize::from(self.path.first() == Some(&self.pos));
+    }
+
+    /// Whether `cell` (or a cell within 2 of it) was dropped recently.
+    pub fn is_blacklisted(&self, cell: Cell, now: u64) -> bool {
+        self.blacklist.iter().any(|&(c, until)| until > now && c.dist2_cells(cell) <= 4)
+    }
+
+    /// Processes journal entries from `from` on: frontier tracker, gain-cache stamps, and
+    /// `on_free(cell_idx)` for each cell that became known free (for coverage counts).
+    pub fn absorb_journal_tail(&mut self, from: usize, mut on_free: impl FnMut(usize)) {
+        let stamp = self.journal.len() as u32;
+        for k in from..self.journal.len() {
+            let i = self.journal[k] as usize;
+            self.frontiers.on_change(&self.belief, i);
+            self.gains.touch(i, stamp);
+            if self.belief.at(i) == Belief::Free {
+                on_free(i);
+            }
+        }
+    }
+}
