@@ -1,0 +1,3 @@
+//! The `mace` subcommands, one file each. (Minimal on this branch: only `vop`.)
+
+pub mod vop;
