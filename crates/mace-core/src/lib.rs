@@ -12,6 +12,7 @@ pub mod frontier;
 pub mod fusion;
 pub mod grid;
 pub mod los;
+pub mod orienteering;
 pub mod paths;
 pub mod planning_graph;
 pub mod plans;

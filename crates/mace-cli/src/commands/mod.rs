@@ -5,6 +5,7 @@
 pub mod map;
 pub mod maps;
 pub mod scen;
+pub mod vop;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -18,6 +19,8 @@ pub enum Command {
     Map(map::Args),
     /// Check a MovingAI scenario file's optimal path lengths on a map.
     Scen(scen::Args),
+    /// Solve budgeted vehicle-orienteering instances (the MACE detour planner on its own).
+    Vop(vop::VopArgs),
 }
 
 /// Runs `command`, writing its report to `out`.
@@ -29,5 +32,10 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         Command::Maps(args) => maps::run(args, out),
         Command::Map(args) => map::run(args, out),
         Command::Scen(args) => scen::run(args, out),
+        Command::Vop(args) => {
+            // Every failure of `vop` is about its input file or arguments.
+            vop::run_to(args, out).map_err(|e| crate::error::bad_input(format!("{e:#}")))?;
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
