@@ -5,6 +5,7 @@
 
 pub mod auction;
 pub mod comm;
+pub mod connectivity;
 pub mod corridor;
 pub mod distance_field;
 pub mod formats;
