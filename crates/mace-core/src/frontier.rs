@@ -137,7 +137,10 @@ pub struct FrontierScratch {
 /// Groups the tracker's frontier cells into frontiers, appended to `out` (cleared first) in a
 /// deterministic order (by the lowest cell index of each group).
 ///
-/// Groups are 8-connected components of frontier cells. A group with fewer than
+/// Groups are 8-connected components of frontier cells, where a diagonal step counts only
+/// when both orthogonal cells are believed free — the movement rule. Without it a group can
+/// straddle a diagonal wall joint, and its representative may lie on the side the robot
+/// cannot reach while the rest of the group is next to it. A group with fewer than
 /// `params.min_cells` cells is dropped. A group whose bounding box is wider or taller than
 /// `params.max_extent_cells` is split into `k = ⌈extent / max⌉` pieces of consecutive
 /// breadth-first layers from its lowest-index cell (which follows the frontier's curve), each
@@ -146,13 +149,14 @@ pub struct FrontierScratch {
 /// # Complexity
 /// `O(F log F)` for `F` frontier cells (the sort that fixes the order); no map-sized work.
 pub fn extract_frontiers(
-    geom: &GridGeometry,
+    belief: &BeliefGrid,
     tracker: &FrontierTracker,
     params: &FrontierParams,
     scratch: &mut FrontierScratch,
     out: &mut Vec<Frontier>,
 ) {
     out.clear();
+    let geom = belief.geometry();
     if scratch.seen.len() != geom.len() {
         scratch.seen = vec![0; geom.len()];
         scratch.stamp = 0;
@@ -189,8 +193,12 @@ pub fn extract_frontiers(
             max_x = max_x.max(c.x);
             min_y = min_y.min(c.y);
             max_y = max_y.max(c.y);
-            for (dx, dy) in NEIGHBORS_8 {
+            for (k, (dx, dy)) in NEIGHBORS_8.into_iter().enumerate() {
+                let diagonal_ok = k < 4
+                    || (belief.is_free(Cell::new(c.x + dx, c.y))
+                        && belief.is_free(Cell::new(c.x, c.y + dy)));
                 if let Some(n) = geom.try_idx(Cell::new(c.x + dx, c.y + dy))
+                    && diagonal_ok
                     && seen[n] != stamp
                     && tracker.is_frontier(n)
                 {
@@ -276,7 +284,7 @@ mod tests {
         let t = FrontierTracker::from_belief(b);
         let mut out = Vec::new();
         let params = FrontierParams { min_cells, max_extent_cells: max_extent };
-        extract_frontiers(b.geometry(), &t, &params, &mut FrontierScratch::default(), &mut out);
+        extract_frontiers(b, &t, &params, &mut FrontierScratch::default(), &mut out);
         out
     }
 
@@ -297,6 +305,14 @@ mod tests {
         let f = extract(&b, 1, 4.0);
         assert_eq!(f.len(), 3, "12 cells in pieces of at most 4");
         assert!(f.iter().all(|g| g.size == 4));
+    }
+
+    #[test]
+    fn groups_do_not_cut_corners() {
+        // Two frontier cells touch only diagonally across a wall joint: two groups.
+        let b = belief(&["?#??", "?.#?", "#.?#", "?#.?"]);
+        let f = extract(&b, 1, 10.0);
+        assert_eq!(f.len(), 2, "{f:?}");
     }
 
     #[test]

@@ -207,7 +207,10 @@ impl SimConfig {
     pub fn from_yaml(text: &str) -> Result<Self, ConfigError> {
         let cfg: SimConfig = serde_yaml::from_str(text).map_err(|e| {
             let at = e.location().map(|l| format!("line {}, column {}: ", l.line(), l.column()));
-            ConfigError { field: "(yaml)".into(), problem: format!("{}{e}", at.unwrap_or_default()) }
+            ConfigError {
+                field: "(yaml)".into(),
+                problem: format!("{}{e}", at.unwrap_or_default()),
+            }
         })?;
         cfg.validate()?;
         Ok(cfg)
@@ -234,7 +237,8 @@ impl SimConfig {
         c.windows.meeting_timeout_steps = steps(c.windows.meeting_timeout_steps);
         c.exploration.region_radius_m *= k;
         c.exploration.region_done_radius_m *= k;
-        c.exploration.map_change_cells = ((c.exploration.map_change_cells as f64) * k * k).round() as usize;
+        c.exploration.map_change_cells =
+            ((c.exploration.map_change_cells as f64) * k * k).round() as usize;
         c.max_steps = steps(c.max_steps).max(1000);
         c
     }
@@ -243,10 +247,18 @@ impl SimConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let err = |field: &str, problem: String| Err(ConfigError { field: field.into(), problem });
         let pos = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(()) } else { err(field, format!("must be a positive number, got {v}")) }
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                err(field, format!("must be a positive number, got {v}"))
+            }
         };
         let nonneg = |field: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 { Ok(()) } else { err(field, format!("must be zero or positive, got {v}")) }
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                err(field, format!("must be zero or positive, got {v}"))
+            }
         };
         if !(1..=64).contains(&self.team_size) {
             return err("team_size", format!("must be between 1 and 64, got {}", self.team_size));
@@ -257,7 +269,10 @@ impl SimConfig {
         pos("speed_m_per_step", self.speed_m_per_step)?;
         pos("step_duration_s", self.step_duration_s)?;
         if !(self.coverage_target > 0.0 && self.coverage_target <= 1.0) {
-            return err("coverage_target", format!("must be in (0, 1], got {}", self.coverage_target));
+            return err(
+                "coverage_target",
+                format!("must be in (0, 1], got {}", self.coverage_target),
+            );
         }
         if self.max_steps == 0 {
             return err("max_steps", "must be at least 1".into());
@@ -271,7 +286,12 @@ impl SimConfig {
             nonneg(&format!("exploration.region_weights.{f}"), v)?;
         }
         let fw = &self.exploration.frontier_weights;
-        for (f, v) in [("distance", fw.distance), ("gain", fw.gain), ("alignment", fw.alignment), ("spread", fw.spread)] {
+        for (f, v) in [
+            ("distance", fw.distance),
+            ("gain", fw.gain),
+            ("alignment", fw.alignment),
+            ("spread", fw.spread),
+        ] {
             nonneg(&format!("exploration.frontier_weights.{f}"), v)?;
         }
         if self.windows.interval_steps == 0 {
@@ -302,7 +322,8 @@ mod tests {
     fn defaults_round_trip_through_yaml() {
         let c = SimConfig::default();
         assert_eq!(SimConfig::from_yaml(&c.to_yaml()).unwrap(), c);
-        let partial = SimConfig::from_yaml("team_size: 5\nwindows:\n  interval_steps: 300\n").unwrap();
+        let partial =
+            SimConfig::from_yaml("team_size: 5\nwindows:\n  interval_steps: 300\n").unwrap();
         assert_eq!(partial.team_size, 5);
         assert_eq!(partial.windows.interval_steps, 300);
         assert_eq!(partial.windows.lookahead_steps, 60);
@@ -319,7 +340,8 @@ mod tests {
 
     #[test]
     fn bad_values_are_named() {
-        let e = SimConfig::from_yaml("windows:\n  interval_steps: 10\n  lookahead_steps: 20\n").unwrap_err();
+        let e = SimConfig::from_yaml("windows:\n  interval_steps: 10\n  lookahead_steps: 20\n")
+            .unwrap_err();
         assert_eq!(e.field, "windows.lookahead_steps");
         let e = SimConfig::from_yaml("comm:\n  model: disk\n  range_m: -3\n").unwrap_err();
         assert_eq!(e.field, "comm");

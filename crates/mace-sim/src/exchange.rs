@@ -114,7 +114,9 @@ fn pull(dst: &mut Robot, src: &Robot, src_len: usize, coverage: &mut Coverage) -
     let from = dst.synced[src.id].min(src_len);
     let before = dst.journal.len();
     let journal = &mut dst.journal;
-    let n = fuse_cells(&mut dst.belief, &src.belief, &src.journal[from..src_len], |i, _| journal.push(i as u32));
+    let n = fuse_cells(&mut dst.belief, &src.belief, &src.journal[from..src_len], |i, _| {
+        journal.push(i as u32)
+    });
     dst.synced[src.id] = src_len;
     let id = dst.id;
     dst.absorb_journal_tail(before, |i| coverage.on_known_free(id, i));
@@ -125,7 +127,12 @@ fn pull(dst: &mut Robot, src: &Robot, src_len: usize, coverage: &mut Coverage) -
 /// everything through its lowest-id member; without it, only directly linked pairs exchange,
 /// each giving what it knew at the start of the phase (so nothing is relayed within a step).
 /// Returns `(members, cells changed)` per subteam that exchanged.
-pub fn exchange(robots: &mut [Robot], links: &Links, multi_hop: bool, coverage: &mut Coverage) -> Vec<(Vec<usize>, usize)> {
+pub fn exchange(
+    robots: &mut [Robot],
+    links: &Links,
+    multi_hop: bool,
+    coverage: &mut Coverage,
+) -> Vec<(Vec<usize>, usize)> {
     let mut out = Vec::new();
     if multi_hop {
         for group in links.groups() {

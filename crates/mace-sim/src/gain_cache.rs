@@ -59,7 +59,13 @@ impl GainCache {
     ///
     /// # Complexity
     /// `O((range / 16)²)` tile checks on a hit; one gain ray cast on a miss.
-    pub fn gain(&mut self, belief: &BeliefGrid, pos: Cell, stamp: u32, fov: &mut FovScratch) -> f64 {
+    pub fn gain(
+        &mut self,
+        belief: &BeliefGrid,
+        pos: Cell,
+        stamp: u32,
+        fov: &mut FovScratch,
+    ) -> f64 {
         let idx = belief.geometry().idx(pos) as u32;
         if let Some(&(g, at)) = self.entries.get(&idx)
             && !self.changed_since(pos, at)
@@ -83,7 +89,8 @@ impl GainCache {
         let ty0 = ((i64::from(pos.y) - r).max(0) / t) as u32;
         let tx1 = (((i64::from(pos.x) + r) / t) as u32).min(self.tiles_w - 1);
         let ty1 = (((i64::from(pos.y) + r) / t) as u32).min(self.tiles_h - 1);
-        (ty0..=ty1).any(|ty| (tx0..=tx1).any(|tx| self.tile_stamp[(ty * self.tiles_w + tx) as usize] > at))
+        (ty0..=ty1)
+            .any(|ty| (tx0..=tx1).any(|tx| self.tile_stamp[(ty * self.tiles_w + tx) as usize] > at))
     }
 }
 

@@ -22,7 +22,12 @@ pub struct Coverage {
 
 /// Flood fill over free cells from `start` (8-connected, no corner cutting), calling
 /// `claim(idx)` for each cell reached; `claim` returns false for cells already taken.
-fn flood(truth: &TruthGrid, start: usize, stack: &mut Vec<usize>, mut claim: impl FnMut(usize) -> bool) {
+fn flood(
+    truth: &TruthGrid,
+    start: usize,
+    stack: &mut Vec<usize>,
+    mut claim: impl FnMut(usize) -> bool,
+) {
     let geom = truth.geometry();
     stack.clear();
     if claim(start) {
@@ -35,7 +40,10 @@ fn flood(truth: &TruthGrid, start: usize, stack: &mut Vec<usize>, mut claim: imp
             if !truth.is_free(n) {
                 continue;
             }
-            if k >= 4 && !(truth.is_free(Cell::new(c.x + dx, c.y)) && truth.is_free(Cell::new(c.x, c.y + dy))) {
+            if k >= 4
+                && !(truth.is_free(Cell::new(c.x + dx, c.y))
+                    && truth.is_free(Cell::new(c.x, c.y + dy)))
+            {
                 continue;
             }
             let ni = geom.idx(n);

@@ -58,17 +58,44 @@ pub struct PairWindow {
     /// Last step at which the two were in communication.
     pub last_contact: u64,
     /// Whether robot `i` went for this window (took a detour, a slack route or a forced
-    /// rendezvous); counted as attended when the window closes.
+    /// rendezvous).
     pub pursued: bool,
+    /// Whether robot `i` reached the corridor (or its teammate) while pursuing the window;
+    /// counted as attended when the window closes.
+    pub reached: bool,
+    /// Path distance from robot `i` to the corridor when last measured (cells), and the step
+    /// of that measurement: a mandatory rendezvous departs just in time from it.
+    pub dist_cells: f64,
+    /// Step at which `dist_cells` was measured.
+    pub dist_step: u64,
 }
 
-/// A robot standing at a communication point.
+/// A robot standing still to meet someone.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Wait {
-    /// The teammate it waits for.
-    pub teammate: usize,
+    /// The teammate it waits for (MACE), or `None` for the whole team (Rendezvous).
+    pub teammate: Option<usize>,
     /// Last step it will wait.
     pub until: u64,
+}
+
+/// A Rendezvous robot's copy of the team's meeting schedule (identical on every robot: it
+/// is set at a full-team meeting and advanced by the same rule on a timeout).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Meeting {
+    /// Where the team meets.
+    pub point: Cell,
+    /// When, in steps.
+    pub at: u64,
+    /// Travel allowance added to `Δc` when the meeting was scheduled, steps.
+    pub buffer_steps: u64,
+    /// The robot is on its way to the meeting.
+    pub returning: bool,
+    /// Last known path distance from the robot to the point, cells, and the step it was
+    /// measured; the robot leaves when `t + distance / speed` reaches `at`.
+    pub dist_cells: f64,
+    /// Step at which `dist_cells` was measured.
+    pub dist_step: u64,
 }
 
 /// Per-robot counters that end up in the trial result.
@@ -115,8 +142,11 @@ pub struct Robot {
     pub plans: PlanTable,
     /// Schedule with each teammate (index = teammate; its own entry is unused).
     pub windows: Vec<PairWindow>,
-    /// Waiting at a communication point.
+    /// Waiting at a communication point or meeting point.
     pub wait: Option<Wait>,
+    /// Rendezvous schedule (`None` until the first full-team meeting, and for other
+    /// strategies).
+    pub meeting: Option<Meeting>,
     /// Targets dropped recently, with the step until which they stay excluded.
     pub blacklist: Vec<(Cell, u64)>,
     /// No reachable frontier is left: the robot holds still (it still exchanges).
@@ -133,7 +163,14 @@ pub struct Robot {
 
 impl Robot {
     /// A robot at `pos` knowing nothing, in a team of `team_size`, with `interval` as `Δc`.
-    pub fn new(id: usize, team_size: usize, pos: Cell, geom: &GridGeometry, interval: u64, gain_range_cells: f64) -> Self {
+    pub fn new(
+        id: usize,
+        team_size: usize,
+        pos: Cell,
+        geom: &GridGeometry,
+        interval: u64,
+        gain_range_cells: f64,
+    ) -> Self {
         Self {
             id,
             pos,
@@ -148,9 +185,19 @@ impl Robot {
             carry_cells: 0.0,
             plans: PlanTable::new(team_size),
             windows: (0..team_size)
-                .map(|_| PairWindow { t_c: interval, missed: 0, corridor: Vec::new(), last_contact: 0, pursued: false })
+                .map(|_| PairWindow {
+                    t_c: interval,
+                    missed: 0,
+                    corridor: Vec::new(),
+                    last_contact: 0,
+                    pursued: false,
+                    reached: false,
+                    dist_cells: f64::INFINITY,
+                    dist_step: 0,
+                })
                 .collect(),
             wait: None,
+            meeting: None,
             blacklist: Vec::new(),
             done: false,
             gains: GainCache::new(geom, gain_range_cells),

@@ -6,7 +6,7 @@ use mace_core::corridor::CorridorScratch;
 use mace_core::distance_field::DistanceField;
 use mace_core::frontier::{Frontier, FrontierScratch};
 use mace_core::grid::{Cell, GridGeometry};
-use mace_core::orienteering::SolverWorkspace;
+use mace_core::orienteering::VopWorkspace;
 use mace_core::paths::PathScratch;
 use mace_core::regions::Region;
 use mace_core::visibility::FovScratch;
@@ -51,7 +51,7 @@ pub struct Workspace {
     /// Communication-point solver buffers.
     pub corridor: CorridorScratch,
     /// Orienteering solver buffers.
-    pub vop: SolverWorkspace,
+    pub vop: VopWorkspace,
 }
 
 impl Workspace {
@@ -76,7 +76,7 @@ impl Workspace {
             claimed: Vec::new(),
             path: Vec::new(),
             corridor: CorridorScratch::default(),
-            vop: SolverWorkspace::default(),
+            vop: VopWorkspace::default(),
         }
     }
 }

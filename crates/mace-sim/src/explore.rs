@@ -1,0 +1,160 @@
+//! Default exploration (paper Sec. IV-A, SPEC §4), shared by all three strategies: frontier
+//! extraction, information gains, the individual region update, frontier utilities and the
+//! choice of the next frontier target.
+//!
+//! [`prepare`] computes everything a planning decision needs into the [`Workspace`]
+//! (frontiers, gains, the robot's distance field, region alignment, `U_front` with and
+//! without its distance term); [`pick_frontier`] turns that into a target. MACE's
+//! orienteering planner reuses the prepared terms for its prizes, so nothing is computed
+//! twice.
+
+use crate::params::Params;
+use crate::robot::{Robot, Target, TargetKind};
+use crate::workspace::Workspace;
+use mace_core::auction::auction_regions;
+use mace_core::frontier::{FrontierParams, extract_frontiers};
+use mace_core::grid::Belief;
+use mace_core::plans::Plan;
+use mace_core::regions::merge_frontier_regions;
+use mace_core::utility::{argmax, frontier_utilities, spread};
+
+/// Fills `ws.frontiers` with the robot's current frontiers of at least `min_cells` cells,
+/// minus recently dropped targets.
+pub(crate) fn collect_frontiers_min(
+    robot: &Robot,
+    p: &Params<'_>,
+    ws: &mut Workspace,
+    t: u64,
+    min_cells: usize,
+) {
+    let params = FrontierParams { min_cells, ..p.frontier };
+    extract_frontiers(
+        &robot.belief,
+        &robot.frontiers,
+        &params,
+        &mut ws.frontier_scratch,
+        &mut ws.frontiers,
+    );
+    ws.frontiers.retain(|f| !robot.is_blacklisted(f.rep, t));
+}
+
+/// [`collect_frontiers_min`] with the configured minimum size, falling back to small groups
+/// when no group reaches it.
+pub(crate) fn collect_frontiers(robot: &Robot, p: &Params<'_>, ws: &mut Workspace, t: u64) {
+    collect_frontiers_min(robot, p, ws, t, p.frontier.min_cells);
+    if ws.frontiers.is_empty() && p.frontier.min_cells > 1 {
+        collect_frontiers_min(robot, p, ws, t, 1);
+    }
+}
+
+/// Information gain of each frontier in `ws.frontiers`, into `ws.gains`.
+pub(crate) fn compute_gains(robot: &mut Robot, ws: &mut Workspace) {
+    let stamp = robot.journal.len() as u32;
+    ws.gains.clear();
+    for f in &ws.frontiers {
+        let g = robot.gains.gain(&robot.belief, f.rep, stamp, &mut ws.fov);
+        ws.gains.push(g);
+    }
+}
+
+/// The robot's distance field over its believed-free cells, from its position.
+pub(crate) fn compute_robot_field(robot: &Robot, ws: &mut Workspace) {
+    let belief = &robot.belief;
+    ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[robot.pos], None);
+}
+
+/// Everything a target decision needs, into `ws`: frontiers, gains, the robot's field, the
+/// individual region update when due, and `U_front` (`ws.u`) and its distance-free part
+/// (`ws.u_no_d`). Returns `false` when the robot has no frontier at all.
+pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: u64) -> bool {
+    collect_frontiers(robot, p, ws, t);
+    if ws.frontiers.is_empty() {
+        return false;
+    }
+    compute_robot_field(robot, ws);
+    // Small groups are noise while larger ones are reachable, but every explorable cell must
+    // be seen eventually: with no reachable large group, small ones count too.
+    if !ws.frontiers.iter().any(|f| ws.robot_field.cells_at(f.rep).is_finite())
+        && p.frontier.min_cells > 1
+    {
+        collect_frontiers_min(robot, p, ws, t, 1);
+    }
+    compute_gains(robot, ws);
+    robot.last_frontiers.clone_from(&ws.frontiers);
+
+    // Individual region update (Algorithm 1, lines 25-27; S = {i}) when the robot has no
+    // region or its region has no frontier within d_f of it.
+    let own = robot.plans.get(robot.id).copied();
+    let region = own.and_then(|pl| pl.region);
+    let region_done = region.is_none_or(|q| {
+        let r2 = p.region_done_cells * p.region_done_cells;
+        !ws.frontiers.iter().any(|f| (f.rep.dist2_cells(q) as f64) <= r2)
+    });
+    let region = if region_done {
+        merge_frontier_regions(
+            &ws.frontiers,
+            &ws.gains,
+            p.region_radius_cells,
+            &mut ws.regions,
+            &mut ws.region_of,
+        );
+        ws.d.clear();
+        ws.d.extend(ws.regions.iter().map(|r| ws.robot_field.cells_at(r.point)));
+        robot.plans.claimed_regions(robot.id, &mut ws.claimed);
+        let won =
+            auction_regions(&ws.regions, &[&ws.d], &ws.claimed, &p.cfg.exploration.region_weights);
+        let q = won[0].map(|k| ws.regions[k].point);
+        robot
+            .plans
+            .set(robot.id, Plan { stamp: t, region: q, frontier: own.and_then(|pl| pl.frontier) });
+        robot.last_regions.clear();
+        robot.last_regions.extend(ws.regions.iter().map(|r| r.point));
+        q
+    } else {
+        region
+    };
+
+    // Region alignment needs the distance from the region point to every frontier.
+    let belief = &robot.belief;
+    let d_robot_to_region = region.map(|q| ws.robot_field.cells_at(q));
+    if let Some(q) = region {
+        ws.aux_field.compute(|i| belief.at(i) == Belief::Free, &[q], None);
+    }
+    ws.d.clear();
+    ws.r.clear();
+    ws.s.clear();
+    robot.plans.claimed_frontiers(robot.id, &mut ws.claimed);
+    for f in &ws.frontiers {
+        ws.d.push(ws.robot_field.cells_at(f.rep));
+        ws.r.push(match d_robot_to_region {
+            Some(dq) if dq.is_finite() => ws.aux_field.cells_at(f.rep) - dq,
+            _ => 0.0,
+        });
+        ws.s.push(spread(f.rep, &ws.claimed));
+    }
+    frontier_utilities(
+        &ws.d,
+        &ws.gains,
+        &ws.r,
+        &ws.s,
+        &p.cfg.exploration.frontier_weights,
+        &mut ws.u_no_d,
+        &mut ws.u,
+    );
+    true
+}
+
+/// The reachable frontier with the highest `U_front` (after [`prepare`]), with its path in
+/// `ws.path`, recorded as the robot's plan. `None` when no frontier is reachable.
+pub(crate) fn pick_frontier(robot: &mut Robot, ws: &mut Workspace, t: u64) -> Option<Target> {
+    let k = argmax(&ws.u)?;
+    let cell = ws.frontiers[k].rep;
+    let belief = &robot.belief;
+    ws.robot_field.path_to(|i| belief.at(i) == Belief::Free, cell, &mut ws.path);
+    if ws.path.is_empty() {
+        return None;
+    }
+    let region = robot.plans.get(robot.id).and_then(|pl| pl.region);
+    robot.plans.set(robot.id, Plan { stamp: t, region, frontier: Some(cell) });
+    Some(Target { cell, kind: TargetKind::Frontier })
+}

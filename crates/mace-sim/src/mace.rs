@@ -1,0 +1,496 @@
+//! MACE (paper Sec. IV-B, IV-C, Algorithm 1; SPEC §5, §6): communication windows, corridors,
+//! the orienteering detour decision, waiting, missed windows and mandatory rendezvous.
+//!
+//! Per pair `(i, j)` both robots keep `t_c_ij`, `missed_ij` and `C_ij`. They are set together
+//! when the pair is in contact and advanced by the same rule when a window passes, so the two
+//! copies never differ (a test checks this over whole trials):
+//! - **contact** during an open window (`t ≥ t_c − δ`) closes it as successful; contact on a
+//!   changed map (`Δm`) schedules a new window `t + Δc` and a new corridor;
+//! - a window closes as **missed** when `t > t_c + grace` without contact (`grace` is the
+//!   waiting time, longer for a mandatory rendezvous), and the next is `t + Δc`;
+//! - once `missed ≥ missed_limit + offset_ij` the window is **mandatory**: both go to `C_ij`
+//!   whatever the cost and wait longer. `offset_ij` is the pair's index, so no robot owes two
+//!   mandatory meetings at the same miss count.
+//!
+//! When a robot needs a target and a window is within `δ`, it takes the teammate it has been
+//! out of contact with longest and solves the budgeted orienteering problem from its position
+//! through frontiers to a sink of `C_ij` within `B = t_c − t`; the route's first waypoint
+//! becomes its target, and it re-solves after each frontier (receding horizon).
+
+use crate::config::SimConfig;
+use crate::explore;
+use crate::observer::Event;
+use crate::robot::{Robot, Target, TargetKind, Wait};
+use crate::trial::Trial;
+use crate::workspace::Workspace;
+use mace_core::corridor::{WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points};
+use mace_core::grid::{Belief, Cell};
+use mace_core::orienteering::{RouteKind, SolveOptions, VopInstance};
+use mace_core::planning_graph::PlanningGraph;
+
+/// Index of the pair `(a, b)` among all pairs of an `n`-robot team, in `(0,1), (0,2), …`
+/// order: the pair's mandatory-rendezvous offset.
+pub fn pair_index(a: usize, b: usize, n: usize) -> usize {
+    let (a, b) = (a.min(b), a.max(b));
+    a * n - a * (a + 1) / 2 + (b - a - 1)
+}
+
+/// Whether the window of `i` with `j` is a mandatory rendezvous.
+pub fn is_forced(r: &Robot, j: usize, cfg: &SimConfig) -> bool {
+    let n = r.windows.len();
+    r.windows[j].missed >= cfg.windows.missed_limit + pair_index(r.id, j, n) as u32
+}
+
+fn grace(r: &Robot, j: usize, cfg: &SimConfig) -> u64 {
+    if is_forced(r, j, cfg) { cfg.windows.forced_wait_steps } else { cfg.windows.wait_steps }
+}
+
+/// Drops a target or wait that served the window with `j`.
+fn release(r: &mut Robot, j: usize) {
+    if r.wait.is_some_and(|w| w.teammate == Some(j)) {
+        r.wait = None;
+    }
+    if let Some(t) = r.target
+        && matches!(t.kind, TargetKind::Detour { teammate } | TargetKind::CommPoint { teammate } if teammate == j)
+    {
+        r.clear_target();
+    }
+}
+
+/// Phase 3 for MACE: subteam `group` is in contact at step `t`.
+pub(crate) fn on_contact(trial: &mut Trial<'_>, group: &[usize], map_changed: bool) {
+    let t = trial.t;
+    let cfg = trial.p.cfg;
+    for (ia, &a) in group.iter().enumerate() {
+        for &b in &group[ia + 1..] {
+            let w = &trial.robots[a].windows[b];
+            let open = t + cfg.windows.lookahead_steps >= w.t_c;
+            if open {
+                trial.comm.windows_scheduled += 1;
+                trial.comm.windows_successful += 1;
+                trial.events.push(Event::WindowSuccess { a, b });
+            }
+            if open || map_changed {
+                for (me, other) in [(a, b), (b, a)] {
+                    let r = &mut trial.robots[me];
+                    let w = &mut r.windows[other];
+                    if open && (w.reached || w.pursued) {
+                        trial.comm.windows_attended += 1;
+                        r.stats.windows_attended += 1;
+                    }
+                    w.t_c = t + cfg.windows.interval_steps;
+                    w.missed = 0;
+                    w.pursued = false;
+                    w.reached = false;
+                    release(r, other);
+                }
+            }
+        }
+    }
+    if map_changed {
+        update_corridors(trial, group);
+    }
+}
+
+/// `updateCommPoints` (Algorithm 3) for every pair of `group`, on the leader's fused belief,
+/// after `react::update_regions` left the subteam's regions in the workspace.
+fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
+    let t = trial.t;
+    let cfg = trial.p.cfg;
+    let leader = group[0];
+    let n = trial.robots.len();
+    let belief = &trial.robots[leader].belief;
+    let geom = *belief.geometry();
+    let free = |i: usize| belief.at(i) == Belief::Free;
+    let blocked = |c: Cell| belief.get(c) != Some(Belief::Free);
+    // clusterAcrossTeam over the current regions, anchored at each robot's claimed region.
+    let regions: Vec<WeightedPoint> = trial
+        .ws
+        .regions
+        .iter()
+        .map(|r| WeightedPoint { point: r.point, weight: f64::from(r.weight) })
+        .collect();
+    let plans = &trial.robots[leader].plans;
+    let anchors: Vec<Option<Cell>> = (0..n).map(|k| plans.get(k).and_then(|p| p.region)).collect();
+    let fallback: Vec<Cell> = (0..n)
+        .map(|k| {
+            if group.contains(&k) {
+                trial.robots[k].pos
+            } else {
+                plans.get(k).and_then(|p| p.frontier).unwrap_or(trial.robots[leader].pos)
+            }
+        })
+        .collect();
+    let centroids = cluster_across_team(&regions, &anchors, &fallback);
+    let graph = PlanningGraph::build(&geom, free, trial.p.spacing_cells);
+    let mut results = Vec::new();
+    for (ia, &a) in group.iter().enumerate() {
+        for &b in &group[ia + 1..] {
+            let points =
+                match (graph.nearest_vertex(centroids[a]), graph.nearest_vertex(centroids[b])) {
+                    (Some(va), Some(vb)) => solve_comm_points(
+                        &graph,
+                        &cfg.comm,
+                        &blocked,
+                        va,
+                        vb,
+                        &mut trial.ws.corridor,
+                    )
+                    .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
+                    _ => None,
+                };
+            // Without a communication edge between the two areas, the pair meets where it is
+            // now (it is in contact here).
+            let (ca, cb) = points.unwrap_or((trial.robots[a].pos, trial.robots[b].pos));
+            let corridor = corridor_cells(
+                ca,
+                cb,
+                &cfg.comm,
+                geom.resolution_m(),
+                &blocked,
+                cfg.windows.corridor_max_cells,
+            );
+            results.push((a, b, corridor));
+        }
+    }
+    for (a, b, corridor) in results {
+        trial.events.push(Event::WindowScheduled {
+            a,
+            b,
+            t_c: t + cfg.windows.interval_steps,
+            corridor_cells: corridor.len(),
+        });
+        trial.robots[b].windows[a].corridor.clone_from(&corridor);
+        trial.robots[a].windows[b].corridor = corridor;
+    }
+}
+
+/// Phase 4 for MACE: windows that passed without contact are missed. Both robots of a pair
+/// apply the same rule to the same values; events are counted once per pair.
+pub(crate) fn close_windows(trial: &mut Trial<'_>) {
+    let t = trial.t;
+    let cfg = trial.p.cfg;
+    let n = trial.robots.len();
+    for i in 0..n {
+        for j in 0..n {
+            if i == j || trial.links.connected(i, j) {
+                continue;
+            }
+            let g = grace(&trial.robots[i], j, cfg);
+            let r = &mut trial.robots[i];
+            let w = &mut r.windows[j];
+            if t <= w.t_c + g {
+                continue;
+            }
+            if w.reached {
+                trial.comm.windows_attended += 1;
+                r.stats.windows_attended += 1;
+            }
+            w.missed += 1;
+            w.t_c = t + cfg.windows.interval_steps;
+            w.pursued = false;
+            w.reached = false;
+            let missed = w.missed;
+            release(r, j);
+            if i < j {
+                trial.comm.windows_scheduled += 1;
+                trial.comm.windows_missed += 1;
+                trial.events.push(Event::WindowMissed { a: i, b: j, missed });
+                if missed == cfg.windows.missed_limit + pair_index(i, j, n) as u32 {
+                    trial.comm.forced_rendezvous += 1;
+                    trial.events.push(Event::ForcedRendezvous { a: i, b: j });
+                }
+            }
+        }
+    }
+}
+
+/// Steps of margin a mandatory rendezvous keeps when it departs just in time.
+const DEPARTURE_MARGIN_STEPS: f64 = 2.0;
+
+/// Whether the window with `j` is open for planning at `t`: within the lookahead `δ`, or,
+/// for a mandatory rendezvous, when the corridor is so far that the robot must leave now to
+/// be there by `t_c` (its last measured distance plus what it may have driven since).
+fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bool {
+    let w = &r.windows[j];
+    if w.corridor.is_empty() {
+        return false;
+    }
+    if t + cfg.windows.lookahead_steps > w.t_c {
+        return true;
+    }
+    is_forced(r, j, cfg) && {
+        let bound = w.dist_cells + (t - w.dist_step) as f64 * speed_cells;
+        t as f64 + bound / speed_cells + DEPARTURE_MARGIN_STEPS >= w.t_c as f64
+    }
+}
+
+/// Before planning: a window that opens now (or a mandatory one that must be left for now)
+/// interrupts a default target so the robot reconsiders with the window in mind; an expired
+/// wait ends.
+pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
+    let t = trial.t;
+    let cfg = trial.p.cfg;
+    let speed = trial.p.speed_cells;
+    let r = &mut trial.robots[i];
+    if r.wait.is_some_and(|w| w.until < t) {
+        r.wait = None;
+    }
+    if r.target.is_some_and(|x| x.kind == TargetKind::Frontier) {
+        let interrupt = (0..r.windows.len()).any(|j| {
+            let w = &r.windows[j];
+            j != i
+                && !w.pursued
+                && (t + cfg.windows.lookahead_steps == w.t_c || is_forced(r, j, cfg))
+                && is_open(r, j, t, speed, cfg)
+        });
+        if interrupt {
+            r.clear_target();
+        }
+    }
+}
+
+/// A robot reached a point of `C_ij`: it waits for `j` until the window's grace ends.
+pub(crate) fn start_waiting(r: &mut Robot, j: usize, _t: u64, cfg: &SimConfig) {
+    let until = r.windows[j].t_c + grace(r, j, cfg);
+    r.windows[j].reached = true;
+    r.wait = Some(Wait { teammate: Some(j), until });
+}
+
+/// Phase 5 for MACE: a comm-aware target when a window is within `δ` and a route fits,
+/// otherwise default exploration.
+pub(crate) fn plan(trial: &mut Trial<'_>, i: usize) -> Option<Target> {
+    let t = trial.t;
+    let cfg = trial.p.cfg;
+    let speed = trial.p.speed_cells;
+    let r = &trial.robots[i];
+    let n = r.windows.len();
+    // Mandatory rendezvous first, in pair order (every robot applies the same order, so the
+    // two robots of the lowest forced pair go for each other); then the other open windows,
+    // the teammate out of contact longest first.
+    let mut open: Vec<(bool, usize, u64, usize)> = (0..n)
+        .filter(|&j| j != i && is_open(r, j, t, speed, cfg))
+        .map(|j| {
+            let forced = is_forced(r, j, cfg);
+            (!forced, if forced { pair_index(i, j, n) } else { 0 }, r.windows[j].last_contact, j)
+        })
+        .collect();
+    if open.is_empty() {
+        let target = trial.plan_default(i);
+        if !trial.robots[i].done {
+            measure_corridors(&mut trial.robots[i], &trial.ws, t);
+        }
+        return target;
+    }
+    open.sort_unstable();
+    let has_frontiers = explore::prepare(&mut trial.robots[i], &trial.p, &mut trial.ws, t);
+    if !has_frontiers {
+        explore::compute_robot_field(&trial.robots[i], &mut trial.ws);
+        trial.ws.frontiers.clear();
+    }
+    measure_corridors(&mut trial.robots[i], &trial.ws, t);
+    for &(_, _, _, j) in &open {
+        if let Some(target) = detour(trial, i, j) {
+            return Some(target);
+        }
+    }
+    let r = &mut trial.robots[i];
+    if !has_frontiers {
+        if !r.done {
+            r.done = true;
+            trial.events.push(Event::RobotDone { robot: i });
+        }
+        return None;
+    }
+    let target = explore::pick_frontier(r, &mut trial.ws, t);
+    if target.is_none() && !r.done {
+        r.done = true;
+        trial.events.push(Event::RobotDone { robot: i });
+    }
+    target
+}
+
+/// Records the robot's distance to each corridor from the field just computed, for the
+/// just-in-time departure of mandatory rendezvous.
+fn measure_corridors(r: &mut Robot, ws: &Workspace, t: u64) {
+    for w in &mut r.windows {
+        if !w.corridor.is_empty() {
+            w.dist_cells = w
+                .corridor
+                .iter()
+                .map(|&c| ws.robot_field.cells_at(c))
+                .fold(f64::INFINITY, f64::min);
+            w.dist_step = t;
+        }
+    }
+}
+
+/// The detour decision for teammate `j` (after `explore::prepare`): `Some(target)` with its
+/// path in `ws.path`, or `None` to try another teammate / explore normally.
+fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
+    let t = trial.t;
+    let p = &trial.p;
+    let cfg = p.cfg;
+    let ws = &mut trial.ws;
+    let r = &mut trial.robots[i];
+    let belief = &r.belief;
+    let free = |k: usize| belief.at(k) == Belief::Free;
+    let forced = is_forced(r, j, cfg);
+    let w = &r.windows[j];
+    if w.corridor.contains(&r.pos) {
+        ws.path.clear();
+        ws.path.push(r.pos);
+        r.windows[j].pursued = true;
+        return Some(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } });
+    }
+    let budget = (w.t_c as f64 - t as f64) * p.speed_cells;
+    let slack = cfg.windows.slack_steps as f64 * p.speed_cells;
+    // Sinks: the corridor cells nearest to the robot.
+    let mut sinks: Vec<(f64, Cell)> = w
+        .corridor
+        .iter()
+        .map(|&c| (ws.robot_field.cells_at(c), c))
+        .filter(|(d, _)| d.is_finite())
+        .collect();
+    if sinks.is_empty() {
+        return None;
+    }
+    sinks.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    sinks.truncate(cfg.vop.max_sinks.min(ws.sink_fields.len()));
+    r.stats.vop_solves += 1;
+
+    // Candidate frontiers: worth something and reachable to a sink within the budget on
+    // their own; the best by prize.
+    let shift = cfg.exploration.frontier_weights.alignment;
+    let mut cands: Vec<(f64, usize)> = Vec::new();
+    if budget > 0.0 && !ws.frontiers.is_empty() {
+        let limit = budget + 1.0;
+        for (s, &(_, c)) in sinks.iter().enumerate() {
+            ws.sink_fields[s].compute(free, &[c], Some(limit));
+        }
+        for (k, f) in ws.frontiers.iter().enumerate() {
+            let prize = ws.u_no_d[k] + shift;
+            let d0 = ws.robot_field.cells_at(f.rep);
+            if !(prize > 0.0 && d0.is_finite()) {
+                continue;
+            }
+            let back = (0..sinks.len())
+                .map(|s| ws.sink_fields[s].cells_at(f.rep))
+                .fold(f64::INFINITY, f64::min);
+            if d0 + back <= budget {
+                cands.push((prize, k));
+            }
+        }
+        cands.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        cands.truncate(cfg.vop.max_frontiers);
+    }
+    let (kf, ks) = (cands.len(), sinks.len());
+    let n = 1 + kf + ks;
+    // Node 0 is the robot, 1..=kf frontiers, then the sinks. Robot and sink distances are
+    // exact field values; frontier-to-frontier distances are the best lower bound the fields
+    // give (triangle inequality through the robot and each sink, and the octile distance),
+    // which is exact along a corridor and optimistic around corners — the route is re-solved
+    // after every frontier, and its first leg and last leg are exact.
+    let cell_of = |node: usize| {
+        if node == 0 {
+            r.pos
+        } else if node <= kf {
+            ws.frontiers[cands[node - 1].1].rep
+        } else {
+            sinks[node - 1 - kf].1
+        }
+    };
+    let mut dist = vec![0.0f64; n * n];
+    let mut prizes = vec![0.0f64; n];
+    for (slot, &(prize, _)) in cands.iter().enumerate() {
+        prizes[1 + slot] = prize;
+    }
+    let field_dist = |a: usize, b: usize| -> f64 {
+        // Distance between nodes when one of them is the robot or a sink.
+        let (ca, cb) = (cell_of(a), cell_of(b));
+        if a == 0 {
+            ws.robot_field.cells_at(cb)
+        } else if b == 0 {
+            ws.robot_field.cells_at(ca)
+        } else if a > kf && budget > 0.0 {
+            ws.sink_fields[a - 1 - kf].cells_at(cb)
+        } else if b > kf && budget > 0.0 {
+            ws.sink_fields[b - 1 - kf].cells_at(ca)
+        } else {
+            ca.octile_cells(cb)
+        }
+    };
+    for a in 0..n {
+        for b in a + 1..n {
+            let d = if a == 0 || a > kf || b > kf {
+                let d = field_dist(a, b);
+                // Sink-to-sink pairs are symmetric fields; take the larger to be safe.
+                if a > kf && b > kf { d.max(field_dist(b, a)) } else { d }
+            } else {
+                let (ca, cb) = (cell_of(a), cell_of(b));
+                let mut lb = ca.octile_cells(cb);
+                lb = lb.max((ws.robot_field.cells_at(ca) - ws.robot_field.cells_at(cb)).abs());
+                for s in 0..ks {
+                    let (da, db) = (ws.sink_fields[s].cells_at(ca), ws.sink_fields[s].cells_at(cb));
+                    if da.is_finite() && db.is_finite() {
+                        lb = lb.max((da - db).abs());
+                    }
+                }
+                lb
+            };
+            dist[a * n + b] = d;
+            dist[b * n + a] = d;
+        }
+    }
+    let sink_nodes: Vec<usize> = (1 + kf..n).collect();
+    let options = SolveOptions { max_sinks: cfg.vop.max_sinks };
+    let solution =
+        VopInstance::new(dist, 0, sink_nodes, prizes, budget.max(0.0)).ok().and_then(|inst| {
+            ws.vop.plan_detour(&inst, &options, slack + budget.min(0.0)).map(|s| (s, inst))
+        });
+    let (node, kind, length, slack_route) = match solution {
+        Some((s, _)) => {
+            let first = s.first_waypoint();
+            let kind = if first <= kf {
+                TargetKind::Detour { teammate: j }
+            } else {
+                TargetKind::CommPoint { teammate: j }
+            };
+            (first, kind, s.length, s.kind == RouteKind::Slack)
+        }
+        // A mandatory rendezvous goes to the nearest corridor cell whatever the cost.
+        None if forced => (1 + kf, TargetKind::CommPoint { teammate: j }, sinks[0].0, true),
+        None => return None,
+    };
+    let cell = cell_of(node);
+    ws.robot_field.path_to(free, cell, &mut ws.path);
+    if ws.path.is_empty() {
+        return None;
+    }
+    r.windows[j].pursued = true;
+    trial.events.push(Event::Detour {
+        robot: i,
+        teammate: j,
+        length_cells: length,
+        slack: slack_route,
+    });
+    Some(Target { cell, kind })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pair_indices_are_distinct() {
+        let n = 4;
+        let mut seen = Vec::new();
+        for a in 0..n {
+            for b in a + 1..n {
+                assert_eq!(pair_index(a, b, n), pair_index(b, a, n));
+                seen.push(pair_index(a, b, n));
+            }
+        }
+        assert_eq!(seen, (0..6).collect::<Vec<_>>());
+    }
+}

@@ -1,0 +1,441 @@
+//! A trial: one map, one strategy, one seed, stepped until shared coverage reaches the target
+//! or `max_steps` pass. [`Trial::step`] is the step loop of Algorithm 1 for the whole team.
+
+use crate::config::SimConfig;
+use crate::exchange::{Links, exchange};
+use crate::metrics::{CommStats, Coverage, StepRecord, TrialResult, largest_component};
+use crate::observer::{Event, StepObserver};
+use crate::params::Params;
+use crate::robot::{Robot, Target, TargetKind};
+use crate::strategy::Strategy;
+use crate::workspace::Workspace;
+use crate::{explore, mace, react, rendezvous};
+use mace_core::grid::{Belief, Cell, TruthGrid};
+use mace_core::paths::astar;
+use mace_core::sensing::sense;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Instant;
+
+/// Why a trial could not be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The map has no free cell to start from.
+    #[error("the map has no free cell")]
+    NoFreeCell,
+    /// The config is invalid.
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+}
+
+/// The team's start cell for `seed`: uniform over the largest connected free component, from
+/// a ChaCha8 stream seeded with `seed` (the same for every strategy, so strategies are
+/// compared pairwise).
+pub fn start_cell(truth: &TruthGrid, seed: u64) -> Option<Cell> {
+    let cells = largest_component(truth);
+    start_cell_in(truth, &cells, seed)
+}
+
+/// [`start_cell`] with the largest component precomputed (it is the same for every trial of
+/// a map).
+pub fn start_cell_in(truth: &TruthGrid, component: &[u32], seed: u64) -> Option<Cell> {
+    if component.is_empty() {
+        return None;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let k = rng.random_range(0..component.len());
+    Some(truth.geometry().cell(component[k] as usize))
+}
+
+/// The state of a running trial.
+#[derive(Debug)]
+pub struct Trial<'a> {
+    pub(crate) truth: &'a TruthGrid,
+    pub(crate) p: Params<'a>,
+    pub(crate) strategy: Strategy,
+    map_name: String,
+    seed: u64,
+    start: Cell,
+    pub(crate) t: u64,
+    pub(crate) robots: Vec<Robot>,
+    pub(crate) coverage: Coverage,
+    pub(crate) links: Links,
+    pub(crate) comm: CommStats,
+    pub(crate) ws: Workspace,
+    pub(crate) events: Vec<Event>,
+    progress: Vec<StepRecord>,
+    planner_s: f64,
+    started: Instant,
+    finished: bool,
+}
+
+impl<'a> Trial<'a> {
+    /// A trial of `strategy` on `truth` with the team starting together at `start`. The
+    /// robots sense once before the first step.
+    pub fn new(
+        map_name: &str,
+        truth: &'a TruthGrid,
+        start: Cell,
+        cfg: &'a SimConfig,
+        strategy: Strategy,
+        seed: u64,
+    ) -> Result<Self, SimError> {
+        cfg.validate()?;
+        if !truth.is_free(start) {
+            return Err(SimError::NoFreeCell);
+        }
+        let geom = *truth.geometry();
+        let p = Params::new(cfg, &geom);
+        let n = cfg.team_size;
+        let robots = (0..n)
+            .map(|i| Robot::new(i, n, start, &geom, cfg.windows.interval_steps, p.gain_cells))
+            .collect();
+        let mut trial = Trial {
+            truth,
+            strategy,
+            map_name: map_name.to_string(),
+            seed,
+            start,
+            t: 0,
+            robots,
+            coverage: Coverage::new(truth, start, n),
+            links: Links::none(n),
+            comm: CommStats::default(),
+            ws: Workspace::new(&geom, cfg.vop.max_sinks),
+            events: Vec::new(),
+            progress: Vec::new(),
+            planner_s: 0.0,
+            started: Instant::now(),
+            finished: false,
+            p,
+        };
+        trial.sense_all();
+        Ok(trial)
+    }
+
+    /// Steps taken so far.
+    pub fn step_count(&self) -> u64 {
+        self.t
+    }
+
+    /// The robots.
+    pub fn robots(&self) -> &[Robot] {
+        &self.robots
+    }
+
+    /// The true map.
+    pub fn truth(&self) -> &TruthGrid {
+        self.truth
+    }
+
+    /// Coverage counters.
+    pub fn coverage(&self) -> &Coverage {
+        &self.coverage
+    }
+
+    /// This step's links.
+    pub fn links(&self) -> &Links {
+        &self.links
+    }
+
+    /// The strategy.
+    pub fn strategy(&self) -> Strategy {
+        self.strategy
+    }
+
+    /// The config.
+    pub fn config(&self) -> &SimConfig {
+        self.p.cfg
+    }
+
+    /// Communication counters so far.
+    pub fn comm_stats(&self) -> &CommStats {
+        &self.comm
+    }
+
+    /// Whether the trial has ended (coverage target reached or `max_steps` taken).
+    pub fn is_over(&self) -> bool {
+        self.finished || self.t >= self.p.cfg.max_steps
+    }
+
+    /// Runs the trial to its end and returns the result.
+    pub fn run(mut self, observer: &mut impl StepObserver) -> TrialResult {
+        observer.on_start(&self);
+        while !self.is_over() {
+            self.step(observer);
+        }
+        let result = self.result();
+        observer.on_finish(&self, &result);
+        result
+    }
+
+    /// One step of the whole team. The phases, in order:
+    ///
+    /// 1. **Links**: who is in communication (on true positions and the true map), subteams
+    ///    (components of the link graph, or direct links only without `multi_hop`).
+    /// 2. **Exchange**: each subteam fuses maps (occupied > free > unknown, only the cells
+    ///    new to the receiver) and merges plans (newest timestamp wins).
+    /// 3. **React**: a subteam whose fused map changed by more than `Δm` since its last
+    ///    region update re-auctions regions (Algorithm 2); MACE pairs in contact close their
+    ///    open windows and, on a changed map, get a new window `t + Δc` and corridor
+    ///    (Algorithm 3); a full Rendezvous team holds its meeting and schedules the next.
+    /// 4. **Windows**: MACE windows that passed without contact are missed and rescheduled;
+    ///    Rendezvous meetings that timed out are rescheduled.
+    /// 5. **Plan**: robots without a target pick one through their strategy (MACE:
+    ///    orienteering detour when a window is near; Rendezvous: leave for the meeting just
+    ///    in time; otherwise default exploration). Frontier targets that receded are
+    ///    tracked.
+    /// 6. **Move**: each robot drives `speed` along its path (remainders carry over).
+    /// 7. **Sense**: each robot updates its belief with the LiDAR at its new position.
+    /// 8. **Record**: coverage, the step counter, observer callbacks.
+    pub fn step(&mut self, observer: &mut impl StepObserver) {
+        self.events.clear();
+        self.update_links();
+        let exchanged =
+            exchange(&mut self.robots, &self.links, self.p.cfg.multi_hop, &mut self.coverage);
+        for (members, changed) in exchanged {
+            if changed > 0 {
+                self.comm.exchanges += 1;
+            }
+            self.events.push(Event::Exchange { members, changed });
+        }
+        react::react(self);
+        match self.strategy {
+            Strategy::Mace => mace::close_windows(self),
+            Strategy::Rendezvous => rendezvous::check_timeouts(self),
+            Strategy::Opportunistic => {}
+        }
+        let t0 = Instant::now();
+        self.plan_all();
+        self.planner_s += t0.elapsed().as_secs_f64();
+        self.move_all();
+        self.sense_all();
+        self.t += 1;
+        self.progress.push(StepRecord {
+            step: self.t,
+            global: self.coverage.global() as f32,
+            shared: self.coverage.shared() as f32,
+        });
+        if self.coverage.shared() >= self.p.cfg.coverage_target {
+            self.finished = true;
+        }
+        observer.on_step(self, &self.events);
+    }
+
+    fn update_links(&mut self) {
+        let links = Links::compute(self.truth, &self.robots, &self.p.cfg.comm);
+        let n = self.robots.len();
+        for a in 0..n {
+            for b in a + 1..n {
+                match (self.links.linked(a, b), links.linked(a, b)) {
+                    (false, true) => {
+                        self.comm.link_ups += 1;
+                        self.events.push(Event::LinkUp { a, b });
+                    }
+                    (true, false) => self.events.push(Event::LinkDown { a, b }),
+                    _ => {}
+                }
+            }
+        }
+        self.links = links;
+    }
+
+    fn sense_all(&mut self) {
+        let range = self.p.lidar_cells;
+        for r in &mut self.robots {
+            let before = r.journal.len();
+            let journal = &mut r.journal;
+            sense(self.truth, &mut r.belief, r.pos, range, &mut self.ws.fov, |i, _| {
+                journal.push(i as u32)
+            });
+            let coverage = &mut self.coverage;
+            let id = r.id;
+            r.absorb_journal_tail(before, |i| coverage.on_known_free(id, i));
+            if r.done && !r.frontiers.is_empty() {
+                r.done = false;
+            }
+        }
+    }
+
+    fn plan_all(&mut self) {
+        for i in 0..self.robots.len() {
+            self.track_target(i);
+            match self.strategy {
+                Strategy::Mace => mace::before_plan(self, i),
+                Strategy::Rendezvous => rendezvous::before_plan(self, i),
+                Strategy::Opportunistic => {}
+            }
+            let r = &self.robots[i];
+            if r.target.is_some() || r.wait.is_some() {
+                continue;
+            }
+            let planned = match self.strategy {
+                Strategy::Mace => mace::plan(self, i),
+                Strategy::Rendezvous => rendezvous::plan(self, i),
+                Strategy::Opportunistic => self.plan_default(i),
+            };
+            let r = &mut self.robots[i];
+            r.stats.plans += 1;
+            if let Some(target) = planned {
+                r.set_target(target, &self.ws.path);
+            }
+        }
+    }
+
+    /// Default exploration for robot `i`: `Some(target)` with its path in `ws.path`, or
+    /// `None` when it has no reachable frontier (it is then done until it learns more).
+    pub(crate) fn plan_default(&mut self, i: usize) -> Option<Target> {
+        let t = self.t;
+        let r = &mut self.robots[i];
+        if r.done {
+            return None;
+        }
+        let target = if explore::prepare(r, &self.p, &mut self.ws, t) {
+            explore::pick_frontier(r, &mut self.ws, t)
+        } else {
+            None
+        };
+        if target.is_none() {
+            r.done = true;
+            self.events.push(Event::RobotDone { robot: i });
+        }
+        target
+    }
+
+    /// A frontier target whose cell stopped being a frontier cell moves to the nearest
+    /// frontier cell within the tracking radius (the frontier receded as it was approached);
+    /// with none left there, the target is dropped and the robot replans.
+    fn track_target(&mut self, i: usize) {
+        let rad = self.p.track_radius_cells;
+        let r = &mut self.robots[i];
+        let Some(target) = r.target else { return };
+        if !target.kind.is_frontier() {
+            return;
+        }
+        let geom = *r.belief.geometry();
+        if r.frontiers.is_frontier(geom.idx(target.cell)) {
+            return;
+        }
+        let mut best: Option<(i64, usize)> = None;
+        for dy in -rad..=rad {
+            for dx in -rad..=rad {
+                let c = Cell::new(target.cell.x + dx, target.cell.y + dy);
+                if let Some(idx) = geom.try_idx(c)
+                    && r.frontiers.is_frontier(idx)
+                {
+                    let key = (c.dist2_cells(target.cell), idx);
+                    if best.is_none_or(|b| key < b) {
+                        best = Some(key);
+                    }
+                }
+            }
+        }
+        let Some((_, idx)) = best else {
+            r.clear_target();
+            return;
+        };
+        let new_cell = geom.cell(idx);
+        // Extend the path from its end (the old target) to the new one.
+        let belief = &r.belief;
+        let from = r.path.last().copied().unwrap_or(r.pos);
+        let len = astar(
+            &geom,
+            |k| belief.at(k) == Belief::Free,
+            from,
+            new_cell,
+            &mut self.ws.astar,
+            &mut self.ws.path,
+        );
+        if len.is_none() {
+            r.clear_target();
+            return;
+        }
+        if r.path.is_empty() {
+            r.path.push(r.pos);
+            r.path_next = 1;
+        }
+        r.path.extend_from_slice(&self.ws.path[1..]);
+        r.target = Some(Target { cell: new_cell, kind: target.kind });
+    }
+
+    fn move_all(&mut self) {
+        let speed = self.p.speed_cells;
+        let res = self.p.res_m;
+        let t = self.t;
+        for i in 0..self.robots.len() {
+            let r = &mut self.robots[i];
+            if r.wait.is_some() || r.target.is_none() {
+                r.carry_cells = 0.0;
+                continue;
+            }
+            let mut budget = speed + r.carry_cells;
+            let mut moved = false;
+            while r.path_next < r.path.len() {
+                let next = r.path[r.path_next];
+                let cost = if next.x != r.pos.x && next.y != r.pos.y {
+                    std::f64::consts::SQRT_2
+                } else {
+                    1.0
+                };
+                if budget + 1e-9 < cost {
+                    break;
+                }
+                budget -= cost;
+                r.stats.distance_m += cost * res;
+                r.pos = next;
+                r.path_next += 1;
+                moved = true;
+            }
+            let target = r.target.expect("checked above");
+            if r.pos == target.cell {
+                r.carry_cells = 0.0;
+                arrive(r, target, t, self.p.cfg);
+            } else if r.path_next >= r.path.len() {
+                // The path ended short of the target: no progress is possible.
+                r.blacklist.push((target.cell, t + self.p.cfg.frontier.blacklist_steps));
+                r.clear_target();
+                r.carry_cells = 0.0;
+            } else {
+                r.carry_cells = if moved {
+                    budget.min(std::f64::consts::SQRT_2)
+                } else {
+                    budget.min(speed + 1.5)
+                };
+            }
+        }
+    }
+
+    /// The result so far.
+    pub fn result(&self) -> TrialResult {
+        TrialResult {
+            map: self.map_name.clone(),
+            strategy: self.strategy,
+            seed: self.seed,
+            start: self.start,
+            finished: self.finished,
+            steps: self.t,
+            global_coverage: self.coverage.global(),
+            shared_coverage: self.coverage.shared(),
+            distance_m: self.robots.iter().map(|r| r.stats.distance_m).collect(),
+            comm: self.comm.clone(),
+            progress: self.progress.clone(),
+            planner_s: self.planner_s,
+            wall_s: self.started.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+/// What reaching a target means for each kind of target.
+fn arrive(r: &mut Robot, target: Target, t: u64, cfg: &SimConfig) {
+    match target.kind {
+        TargetKind::Frontier | TargetKind::Detour { .. } => r.clear_target(),
+        TargetKind::CommPoint { teammate } => {
+            mace::start_waiting(r, teammate, t, cfg);
+            r.clear_target();
+        }
+        TargetKind::Meeting => {
+            rendezvous::start_waiting(r, t, cfg);
+            r.clear_target();
+        }
+    }
+}
