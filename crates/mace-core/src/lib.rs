@@ -6,6 +6,7 @@
 pub mod formats;
 pub mod grid;
 pub mod los;
+pub mod mapgen;
 pub mod paths;
 pub mod visibility;
 
