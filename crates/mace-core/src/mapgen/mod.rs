@@ -25,6 +25,7 @@
 //! border, one free component (8-connected, no corner cutting), and free space made of free
 //! 3x3 blocks whose centres are one 4-connected set, so no passage is narrower than 3 cells.
 
+mod geometry;
 pub mod maze;
 mod raster;
 pub mod tunnels;
