@@ -13,6 +13,7 @@ pub mod frontier;
 pub mod fusion;
 pub mod grid;
 pub mod los;
+pub mod mapgen;
 pub mod orienteering;
 pub mod paths;
 pub mod planning_graph;
