@@ -49,6 +49,17 @@ pub fn truth_to_rgb_shrunk(truth: &TruthGrid, cells_per_px: u32) -> RgbImage {
     img
 }
 
+/// Encodes an image as PNG bytes (the `image` crate's default encoder settings, so the same
+/// image always gives the same bytes with the locked dependency versions).
+///
+/// # Errors
+/// Only if the encoder fails, which it does not for in-memory RGB images.
+pub fn png_bytes(img: &RgbImage) -> image::ImageResult<Vec<u8>> {
+    let mut bytes = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+    Ok(bytes)
+}
+
 fn colour(t: Truth) -> Rgb<u8> {
     match t {
         Truth::Free => FREE_RGB,

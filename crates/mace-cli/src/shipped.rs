@@ -26,9 +26,30 @@ impl ShippedMap {
     }
 }
 
-/// Every shipped map, in the order `mace maps` lists them. Entries are added as
-/// `ShippedMap { name: "maze", movingai: include_str!("../../../maps/maze.map"), description: "…" }`.
-pub const SHIPPED: &[ShippedMap] = &[];
+/// Every shipped map, in the order `mace maps` lists them: the four maps of the paper's
+/// Fig. 2, made by the generators in `mace_core::mapgen` (see `maps/README.md`).
+pub const SHIPPED: &[ShippedMap] = &[
+    ShippedMap {
+        name: "maze",
+        movingai: include_str!("../../../maps/maze.map"),
+        description: "250 x 250 m maze with loops, corridors 6-11 m (paper Fig. 2a)",
+    },
+    ShippedMap {
+        name: "tunnels",
+        movingai: include_str!("../../../maps/tunnels.map"),
+        description: "500 x 350 m tunnel network, 4-8 m tunnels with bottlenecks (Fig. 2b)",
+    },
+    ShippedMap {
+        name: "tunnels_modified",
+        movingai: include_str!("../../../maps/tunnels_modified.map"),
+        description: "the tunnels plus 5 cross-connections that create loops (Fig. 2c)",
+    },
+    ShippedMap {
+        name: "urban",
+        movingai: include_str!("../../../maps/urban.map"),
+        description: "600 x 500 m city blocks, streets 8-20 m, plazas, no bottlenecks (Fig. 2d)",
+    },
+];
 
 /// The map called `name` in `table`, if any.
 pub fn find_in<'a>(table: &'a [ShippedMap], name: &str) -> Option<&'a ShippedMap> {
@@ -47,6 +68,34 @@ pub fn names_in(table: &[ShippedMap]) -> String {
 mod tests {
     use super::*;
 
+    /// The committed previews are exactly what `mace map show --map NAME --png maps/NAME.png`
+    /// writes; regenerate them with that command after changing a map.
+    #[test]
+    fn committed_previews_match_the_maps() {
+        let previews: [(&str, &[u8]); 4] = [
+            ("maze", include_bytes!("../../../maps/maze.png")),
+            ("tunnels", include_bytes!("../../../maps/tunnels.png")),
+            ("tunnels_modified", include_bytes!("../../../maps/tunnels_modified.png")),
+            ("urban", include_bytes!("../../../maps/urban.png")),
+        ];
+        assert_eq!(previews.len(), SHIPPED.len());
+        for (name, png) in previews {
+            let map = find_in(SHIPPED, name).unwrap();
+            let img = crate::render::truth_to_rgb(&map.parse().unwrap(), 1);
+            assert!(crate::render::png_bytes(&img).unwrap() == png, "maps/{name}.png is stale");
+        }
+    }
+
+    /// The embedded maps are the generators' output (the generator test checks the files
+    /// byte for byte too; this ties the binary's copy to them).
+    #[test]
+    fn shipped_maps_are_the_generated_ones() {
+        for m in SHIPPED {
+            let generated = mace_core::mapgen::generate_shipped(m.name).unwrap();
+            assert!(m.parse().unwrap() == generated, "{}", m.name);
+        }
+    }
+
     #[test]
     fn every_shipped_map_parses_and_has_a_plain_unique_name() {
         for (i, m) in SHIPPED.iter().enumerate() {
@@ -55,7 +104,9 @@ mod tests {
             assert!(!m.name.is_empty() && !m.description.is_empty(), "entry {i}");
             // A name must not look like a path, or `--map NAME` would be read as a file.
             assert!(
-                m.name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'),
+                m.name
+                    .chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_'),
                 "{}",
                 m.name
             );

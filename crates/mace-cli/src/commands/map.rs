@@ -5,6 +5,7 @@
 
 use crate::error::{BadInputExt, bad_input};
 use crate::{mapload, render};
+use anyhow::Context;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -65,7 +66,8 @@ fn show(args: &ShowArgs, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
             render::MAX_SIDE_PX
         )));
     };
-    img.save_with_format(&args.png, image::ImageFormat::Png)
+    let bytes = render::png_bytes(&img).context("encoding the PNG")?;
+    std::fs::write(&args.png, bytes)
         .bad_input(|| format!("{}: cannot write", args.png.display()))?;
     writeln!(
         out,

@@ -57,21 +57,11 @@ pub struct SolveArgs {
     pub exact: bool,
 }
 
-/// Runs `mace vop …`, printing to stdout.
-///
-/// # Errors
-/// An unreadable file, an invalid instance or bad option values (all bad input), each as
-/// one message naming the file.
-pub fn run(args: &VopArgs) -> Result<()> {
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
-    run_to(args, &mut out)
-}
-
 /// Runs `mace vop …`, printing to `out`.
 ///
 /// # Errors
-/// As [`run`], plus a failed write to `out`.
+/// An unreadable file, an invalid instance or bad option values (all bad input), each as
+/// one message naming the file; a failed write to `out`.
 pub fn run_to(args: &VopArgs, out: &mut dyn Write) -> Result<()> {
     match &args.command {
         VopCommand::Solve(solve) => solve_command(solve, out),
