@@ -1,0 +1,347 @@
+//! Foxglove-ready MCAP trial logs: [`TrialLog`] writes one trial's truth map, beliefs,
+//! scene, transforms, events and coverage metrics as JSON messages with JSON Schemas, in
+//! zstd-compressed chunks, with a summary and indexes so viewers can seek.
+//!
+//! Topics (see `docs/foxglove.md` for what each shows and how to open a log):
+//!
+//! | topic               | schema                     | written                          |
+//! |---------------------|----------------------------|----------------------------------|
+//! | `/map/truth`        | `foxglove.Grid`            | once, at step 0                  |
+//! | `/robot_<k>/belief` | `foxglove.Grid`            | when the caller asks             |
+//! | `/scene`            | `foxglove.SceneUpdate`     | with every [`TrialLog::scene`]   |
+//! | `/tf`               | `foxglove.FrameTransforms` | with every [`TrialLog::scene`]   |
+//! | `/events`           | `foxglove.Log`             | per event                        |
+//! | `/metrics`          | `mace.Metrics`             | per step the caller reports      |
+//!
+//! Time is simulated: the log time, the publish time and every `timestamp` field of a
+//! message written for step `s` are `s × step_duration_s`. The writer knows nothing of the
+//! simulation; callers hand it plain grids and [`SceneFrame`]s. It does not decide how often
+//! beliefs are written, which is the caller's trade between file size and detail.
+
+mod messages;
+mod schemas;
+#[cfg(test)]
+mod tests;
+
+pub use messages::{CorridorDraw, EventLevel, MetricsFrame, RobotDraw, SceneFrame};
+
+use anyhow::{Context as _, ensure};
+use mace_core::{BeliefGrid, TruthGrid};
+use messages::{GridEncoder, LogMsg, MetricsMsg, SceneStyle, Time};
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::Path;
+
+/// Topic of the ground-truth grid.
+pub const TOPIC_TRUTH: &str = "/map/truth";
+/// Topic of scene updates.
+pub const TOPIC_SCENE: &str = "/scene";
+/// Topic of transforms.
+pub const TOPIC_TF: &str = "/tf";
+/// Topic of event lines.
+pub const TOPIC_EVENTS: &str = "/events";
+/// Topic of coverage metrics.
+pub const TOPIC_METRICS: &str = "/metrics";
+
+/// Topic of robot `k`'s belief grid.
+pub fn belief_topic(k: usize) -> String {
+    format!("/robot_{k}/belief")
+}
+
+/// Message encoding of every channel (MCAP well-known value).
+const MESSAGE_ENCODING: &str = "json";
+
+/// How a [`TrialLog`] is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialLogOptions {
+    /// Simulated seconds per step; message times are `step × step_duration_s`. Default 1.0.
+    pub step_duration_s: f64,
+    /// Edge of one map cell, metres; scene markers are sized in cells. Default 1.0.
+    pub cell_size_m: f64,
+    /// Uncompressed size, bytes, at which a chunk is closed. Default 4 MiB: large enough
+    /// that consecutive beliefs of one robot share a chunk (zstd then stores mostly the
+    /// cells that changed), small enough that a viewer seeking loads little.
+    pub chunk_size_bytes: u64,
+    /// zstd level, 1 (fast) to 19 (small); 0 is zstd's default (3). Default 0.
+    pub zstd_level: u32,
+}
+
+impl Default for TrialLogOptions {
+    fn default() -> Self {
+        Self { step_duration_s: 1.0, cell_size_m: 1.0, chunk_size_bytes: 4 << 20, zstd_level: 0 }
+    }
+}
+
+/// Channel ids of one log.
+#[derive(Debug)]
+struct Channels {
+    truth: u16,
+    beliefs: Vec<u16>,
+    scene: u16,
+    tf: u16,
+    events: u16,
+    metrics: u16,
+}
+
+/// One trial's MCAP log, written message by message, finished with [`TrialLog::finish`].
+///
+/// Every method that writes names the log (its file name) and the topic in its error.
+/// Writing allocates little: grids go through reused buffers, and each message is
+/// serialised into one reused buffer before the MCAP writer copies it into its chunk.
+pub struct TrialLog<W: Write + Seek> {
+    writer: mcap::Writer<W>,
+    /// Names the log in errors, usually its path.
+    label: String,
+    step_ns: u64,
+    channels: Channels,
+    /// Next sequence number, by channel id.
+    sequences: BTreeMap<u16, u32>,
+    grids: GridEncoder,
+    json: Vec<u8>,
+    style: SceneStyle,
+}
+
+impl<W: Write + Seek> std::fmt::Debug for TrialLog<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TrialLog")
+            .field("label", &self.label)
+            .field("step_ns", &self.step_ns)
+            .field("channels", &self.channels)
+            .finish_non_exhaustive()
+    }
+}
+
+impl TrialLog<BufWriter<File>> {
+    /// Creates (or truncates) the file at `path` and starts a log for `robot_count` robots.
+    ///
+    /// # Errors
+    /// When the file cannot be created or the options are invalid; the error names `path`.
+    pub fn create(
+        path: &Path,
+        robot_count: usize,
+        options: &TrialLogOptions,
+    ) -> anyhow::Result<Self> {
+        let file =
+            File::create(path).with_context(|| format!("{}: cannot create", path.display()))?;
+        Self::new(BufWriter::new(file), path.display().to_string(), robot_count, options)
+    }
+}
+
+impl<W: Write + Seek> TrialLog<W> {
+    /// Starts a log on `sink` for `robot_count` robots; `label` names it in errors.
+    ///
+    /// # Errors
+    /// When the options are invalid (non-positive step duration or cell size) or the MCAP
+    /// header, schemas or channels cannot be written.
+    pub fn new(
+        sink: W,
+        label: String,
+        robot_count: usize,
+        options: &TrialLogOptions,
+    ) -> anyhow::Result<Self> {
+        let step_ns = (options.step_duration_s * 1e9).round();
+        ensure!(
+            (1.0..=1e15).contains(&step_ns),
+            "{label}: step duration {} s must lie between 1 ns and 1e6 s",
+            options.step_duration_s
+        );
+        ensure!(
+            options.cell_size_m.is_finite() && options.cell_size_m > 0.0,
+            "{label}: cell size {} m must be positive and finite",
+            options.cell_size_m
+        );
+        let write_options = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(options.zstd_level)
+            // One thread per log: trials already run in parallel, and single-threaded zstd
+            // gives the same bytes on every machine.
+            .compression_threads(0)
+            .chunk_size(Some(options.chunk_size_bytes.max(1)))
+            .library(concat!("mace ", env!("CARGO_PKG_VERSION")));
+        let mut writer = write_options
+            .create(sink)
+            .with_context(|| format!("{label}: cannot start the MCAP file"))?;
+
+        let no_metadata = BTreeMap::new();
+        let mut schema = |name: &str| -> anyhow::Result<u16> {
+            let text = schemas::schema_text(name)
+                .with_context(|| format!("{label}: no schema text for {name}"))?;
+            writer
+                .add_schema(name, schemas::SCHEMA_ENCODING, text.as_bytes())
+                .with_context(|| format!("{label}: cannot write schema {name}"))
+        };
+        let grid = schema(schemas::GRID)?;
+        let scene = schema(schemas::SCENE_UPDATE)?;
+        let tf = schema(schemas::FRAME_TRANSFORMS)?;
+        let log = schema(schemas::LOG)?;
+        let metrics = schema(schemas::METRICS)?;
+        let mut channel = |schema_id: u16, topic: &str| -> anyhow::Result<u16> {
+            writer
+                .add_channel(schema_id, topic, MESSAGE_ENCODING, &no_metadata)
+                .with_context(|| format!("{label}: cannot write channel {topic}"))
+        };
+        let channels = Channels {
+            truth: channel(grid, TOPIC_TRUTH)?,
+            beliefs: (0..robot_count)
+                .map(|k| channel(grid, &belief_topic(k)))
+                .collect::<anyhow::Result<_>>()?,
+            scene: channel(scene, TOPIC_SCENE)?,
+            tf: channel(tf, TOPIC_TF)?,
+            events: channel(log, TOPIC_EVENTS)?,
+            metrics: channel(metrics, TOPIC_METRICS)?,
+        };
+        Ok(Self {
+            writer,
+            label,
+            step_ns: step_ns as u64,
+            channels,
+            sequences: BTreeMap::new(),
+            grids: GridEncoder::default(),
+            json: Vec::new(),
+            style: SceneStyle { cell_m: options.cell_size_m },
+        })
+    }
+
+    /// Log time of `step`, nanoseconds.
+    pub fn time_ns(&self, step: u64) -> u64 {
+        step.saturating_mul(self.step_ns)
+    }
+
+    /// Writes the true map on `/map/truth` (once, at step 0, in practice).
+    ///
+    /// # Errors
+    /// When the message cannot be written.
+    pub fn truth(&mut self, step: u64, truth: &TruthGrid) -> anyhow::Result<()> {
+        let time = Time::from_ns(self.time_ns(step));
+        self.json.clear();
+        self.grids
+            .truth_json(truth, time, &mut self.json)
+            .map_err(anyhow::Error::from)
+            .and_then(|()| self.emit(self.channels.truth, step))
+            .with_context(|| format!("{}: writing {TOPIC_TRUTH} at step {step}", self.label))
+    }
+
+    /// Writes robot `robot`'s belief on `/robot_<robot>/belief`.
+    ///
+    /// # Errors
+    /// When `robot` is not below the robot count given at creation, or on a write failure.
+    ///
+    /// # Complexity
+    /// `O(cells)`; encoding a 250 x 250 grid takes about 0.2 ms in a release build, before
+    /// zstd compresses it with its chunk.
+    pub fn belief(&mut self, step: u64, robot: usize, belief: &BeliefGrid) -> anyhow::Result<()> {
+        let label = &self.label;
+        let Some(&channel) = self.channels.beliefs.get(robot) else {
+            anyhow::bail!(
+                "{label}: robot {robot} has no belief channel (the log was created for {} robots)",
+                self.channels.beliefs.len()
+            );
+        };
+        let time = Time::from_ns(self.time_ns(step));
+        self.json.clear();
+        self.grids
+            .belief_json(belief, time, &mut self.json)
+            .map_err(anyhow::Error::from)
+            .and_then(|()| self.emit(channel, step))
+            .with_context(|| {
+                format!("{}: writing {} at step {step}", self.label, belief_topic(robot))
+            })
+    }
+
+    /// Writes `/scene` for `frame` and `/tf` with each robot's frame.
+    ///
+    /// # Errors
+    /// When a link or corridor names a robot that is not in the frame, or on a write failure.
+    pub fn scene(&mut self, step: u64, frame: &SceneFrame) -> anyhow::Result<()> {
+        let time = Time::from_ns(self.time_ns(step));
+        let result = (|| {
+            let update = messages::scene_update(frame, time, &self.style)?;
+            self.json.clear();
+            serde_json::to_writer(&mut self.json, &update)?;
+            self.emit(self.channels.scene, step)?;
+            self.json.clear();
+            serde_json::to_writer(&mut self.json, &messages::frame_transforms(frame, time))?;
+            self.emit(self.channels.tf, step)
+        })();
+        result.with_context(|| format!("{}: writing {TOPIC_SCENE} at step {step}", self.label))
+    }
+
+    /// Writes one `/events` line, e.g. `link up 0-1` or `window missed 0-2 (missed=3)`.
+    ///
+    /// # Errors
+    /// When the message cannot be written.
+    pub fn event(&mut self, step: u64, level: EventLevel, text: &str) -> anyhow::Result<()> {
+        let time = Time::from_ns(self.time_ns(step));
+        self.json.clear();
+        serde_json::to_writer(&mut self.json, &LogMsg::new(time, level, text))
+            .map_err(anyhow::Error::from)
+            .and_then(|()| self.emit(self.channels.events, step))
+            .with_context(|| format!("{}: writing {TOPIC_EVENTS} at step {step}", self.label))
+    }
+
+    /// Writes the coverage metrics of `step` on `/metrics`.
+    ///
+    /// # Errors
+    /// When a coverage value is not a fraction in [0, 1], or on a write failure.
+    pub fn metrics(&mut self, step: u64, frame: &MetricsFrame<'_>) -> anyhow::Result<()> {
+        let time = Time::from_ns(self.time_ns(step));
+        let fractions = [frame.global_coverage, frame.shared_coverage];
+        let result = if let Some(bad) =
+            fractions.iter().chain(frame.robot_coverage).find(|c| !(0.0..=1.0).contains(*c))
+        {
+            Err(anyhow::anyhow!("coverage {bad} is not a fraction in [0, 1]"))
+        } else {
+            self.json.clear();
+            serde_json::to_writer(&mut self.json, &MetricsMsg::new(time, step, frame))
+                .map_err(anyhow::Error::from)
+                .and_then(|()| self.emit(self.channels.metrics, step))
+        };
+        result.with_context(|| format!("{}: writing {TOPIC_METRICS} at step {step}", self.label))
+    }
+
+    /// Writes an MCAP metadata record (e.g. `trial` → map, strategy, seed), which Foxglove
+    /// lists under the file's metadata.
+    ///
+    /// # Errors
+    /// When the record cannot be written.
+    pub fn metadata(
+        &mut self,
+        name: &str,
+        entries: BTreeMap<String, String>,
+    ) -> anyhow::Result<()> {
+        let record = mcap::records::Metadata { name: name.to_owned(), metadata: entries };
+        self.writer
+            .write_metadata(&record)
+            .with_context(|| format!("{}: writing metadata {name}", self.label))
+    }
+
+    /// Writes the summary section (schemas, channels, statistics, chunk and message
+    /// indexes) and the footer, flushes, and hands back the sink.
+    ///
+    /// # Errors
+    /// When the summary cannot be written or the sink cannot be flushed.
+    pub fn finish(mut self) -> anyhow::Result<W> {
+        self.writer
+            .finish()
+            .with_context(|| format!("{}: cannot finish the MCAP file", self.label))?;
+        let mut sink = self.writer.into_inner();
+        sink.flush().with_context(|| format!("{}: cannot flush", self.label))?;
+        Ok(sink)
+    }
+
+    /// Writes the serialised message in `self.json` on `channel` at `step`.
+    fn emit(&mut self, channel: u16, step: u64) -> anyhow::Result<()> {
+        let time_ns = self.time_ns(step);
+        let sequence = self.sequences.entry(channel).or_insert(0);
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: *sequence,
+            log_time: time_ns,
+            publish_time: time_ns,
+        };
+        *sequence = sequence.wrapping_add(1);
+        self.writer.write_to_known_channel(&header, &self.json)?;
+        Ok(())
+    }
+}
