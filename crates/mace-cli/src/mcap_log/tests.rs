@@ -656,3 +656,53 @@ fn maze_sized_trial_stays_under_20_mb() {
         assert!(report.bytes < 20_000_000, "{} bytes", report.bytes);
     }
 }
+
+#[test]
+fn the_shipped_layout_shows_topics_the_log_writes() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/foxglove-layout.json");
+    let layout: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let written: BTreeSet<String> = read_messages(&small_log())
+        .into_iter()
+        .map(|m| m.topic)
+        .chain((0..3).map(belief_topic))
+        .collect();
+    let panels = layout["configById"].as_object().expect("configById");
+
+    // Every panel the mosaic places exists, and every panel is placed.
+    fn leaves<'a>(node: &'a Value, out: &mut Vec<&'a str>) {
+        match node {
+            Value::String(id) => out.push(id),
+            _ => {
+                leaves(&node["first"], out);
+                leaves(&node["second"], out);
+            }
+        }
+    }
+    let mut placed = Vec::new();
+    leaves(&layout["layout"], &mut placed);
+    let placed: BTreeSet<&str> = placed.into_iter().collect();
+    assert_eq!(placed, panels.keys().map(String::as_str).collect());
+    let kinds: BTreeSet<&str> = placed.iter().map(|id| id.split('!').next().unwrap()).collect();
+    assert_eq!(kinds, ["3D", "Plot", "RosOut"].into());
+
+    let three_d = &layout["configById"]["3D!mace-map"];
+    assert_eq!(three_d["followTf"], messages::MAP_FRAME);
+    for topic in three_d["topics"].as_object().unwrap().keys() {
+        assert!(written.contains(topic), "3D panel shows {topic}, which no log has");
+    }
+    for grid in ["/map/truth", "/robot_0/belief"] {
+        assert_eq!(three_d["topics"][grid]["colorField"], "value", "{grid}");
+    }
+    let log = &layout["configById"]["RosOut!mace-events"];
+    assert_eq!(log["topicToRender"], TOPIC_EVENTS);
+    let metrics_fields: Vec<String> = read_messages(&small_log())
+        .into_iter()
+        .find(|m| m.topic == TOPIC_METRICS)
+        .map(|m| m.json.as_object().unwrap().keys().cloned().collect())
+        .unwrap();
+    for path in layout["configById"]["Plot!mace-coverage"]["paths"].as_array().unwrap() {
+        let value = path["value"].as_str().unwrap();
+        let field = value.strip_prefix("/metrics.").expect("a /metrics path");
+        assert!(metrics_fields.iter().any(|f| f == field), "plot of {value}");
+    }
+}
