@@ -8,6 +8,7 @@ mod error;
 mod mapload;
 mod render;
 mod shipped;
+mod stats;
 
 use clap::Parser;
 use std::io::Write;
