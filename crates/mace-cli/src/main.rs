@@ -6,6 +6,7 @@
 mod commands;
 mod error;
 mod mapload;
+mod plots;
 mod render;
 mod shipped;
 mod stats;

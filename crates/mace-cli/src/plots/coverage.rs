@@ -1,0 +1,244 @@
+//! Fig. 4 of the paper for one map: global coverage (union of the robots' maps, top) and
+//! shared coverage (intersection, bottom) over time, one line per strategy at the mean over
+//! trials with a semi-transparent ±1 std band (clamped to 0–1). The aggregation itself is
+//! [`crate::stats::CoverageBand`].
+
+use super::{Figure, Target, draw_err, strategy_colours, text, text_nudge_px, write_figure};
+use crate::stats::CoverageBand;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::{Path, PathBuf};
+
+/// Suggested file stem: `coverage.png` / `coverage.svg` (add the map name when a run covers
+/// several maps, e.g. `coverage_maze`).
+pub const COVERAGE_STEM: &str = "coverage";
+
+/// What Fig. 4 shows for one map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoveragePlotInput {
+    /// Map name, shown in the title (empty: no title).
+    pub map: String,
+    /// One band per strategy, in legend order.
+    pub series: Vec<(String, CoverageBand)>,
+}
+
+/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
+///
+/// # Errors
+/// When a file cannot be written or drawing fails.
+pub fn write_coverage_plot(
+    out_dir: &Path,
+    stem: &str,
+    input: &CoveragePlotInput,
+) -> anyhow::Result<Vec<PathBuf>> {
+    write_figure(out_dir, stem, input)
+}
+
+const TITLE_PX: u32 = 56;
+
+/// The most points a line or band is drawn with, about one per 1.5 px of plot width. Trials
+/// can run for tens of thousands of steps; more points than pixels makes the SVG large,
+/// and plotters draws a thick polyline of sub-pixel segments with ragged edges.
+const MAX_POINTS: usize = 560;
+
+impl Figure for CoveragePlotInput {
+    fn size_px(&self) -> (u32, u32) {
+        (960, 900)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> anyhow::Result<()> {
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (w, h) = self.size_px();
+        let (title, body) = root.split_vertically(TITLE_PX);
+        if !self.map.is_empty() {
+            let style = text(28.0).pos(Pos::new(HPos::Center, VPos::Center));
+            let label = format!("Coverage over time: {}", self.map);
+            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
+            title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
+        }
+        let (upper, lower) = body.split_vertically((h - TITLE_PX) / 2);
+        let colours = strategy_colours(&self.series.iter().map(|(n, _)| n).collect::<Vec<_>>());
+        let last_step = self.series.iter().filter_map(|(_, b)| b.steps.last()).max().copied();
+        let x_max = last_step.unwrap_or(1).max(1) as f64;
+        draw_panel(
+            &upper,
+            "Global coverage (known to any robot)",
+            "global coverage",
+            x_max,
+            &self.series,
+            &colours,
+            |b| (&b.global_mean, &b.global_std),
+        )?;
+        draw_panel(
+            &lower,
+            "Shared coverage (known to every robot)",
+            "shared coverage",
+            x_max,
+            &self.series,
+            &colours,
+            |b| (&b.shared_mean, &b.shared_std),
+        )
+    }
+}
+
+/// Indices `0, k, 2k, …` plus the last index, at most about `max` of them.
+fn sample_indices(len: usize, max: usize) -> Vec<usize> {
+    if len == 0 {
+        return Vec::new();
+    }
+    let stride = len.div_ceil(max.max(1)).max(1);
+    let mut idx: Vec<usize> = (0..len).step_by(stride).collect();
+    if idx.last() != Some(&(len - 1)) {
+        idx.push(len - 1);
+    }
+    idx
+}
+
+#[allow(clippy::type_complexity)]
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+    y_desc: &str,
+    x_max: f64,
+    series: &[(String, CoverageBand)],
+    colours: &[RGBColor],
+    pick: impl Fn(&CoverageBand) -> (&Vec<f64>, &Vec<f64>),
+) -> anyhow::Result<()> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, text(22.0))
+        .margin_left(14)
+        .margin_right(30)
+        .margin_top(4)
+        .margin_bottom(6)
+        .x_label_area_size(52)
+        .y_label_area_size(70)
+        // A little headroom so a curve at 1.0 is not hidden under the frame.
+        .build_cartesian_2d(0.0..x_max, 0.0..1.02)
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .x_labels(8)
+        .y_labels(6)
+        .x_label_formatter(&|x: &f64| format!("{x:.0}"))
+        .y_label_formatter(&|y: &f64| format!("{y:.1}"))
+        .x_desc("step")
+        .y_desc(y_desc)
+        .label_style(text(18.0))
+        .axis_desc_style(text(18.0))
+        .bold_line_style(RGBColor(210, 210, 210))
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(draw_err)?;
+
+    // Bands first, so no band covers another strategy's line.
+    for ((_, band), &colour) in series.iter().zip(colours) {
+        let (mean, std) = pick(band);
+        let idx = sample_indices(band.len(), MAX_POINTS);
+        let at =
+            |i: usize, sign: f64| (band.steps[i] as f64, (mean[i] + sign * std[i]).clamp(0.0, 1.0));
+        let mut outline: Vec<(f64, f64)> = idx.iter().map(|&i| at(i, 1.0)).collect();
+        outline.extend(idx.iter().rev().map(|&i| at(i, -1.0)));
+        if outline.len() >= 3 {
+            chart
+                .draw_series([Polygon::new(outline, colour.mix(0.18).filled())])
+                .map_err(draw_err)?;
+        }
+    }
+    for ((name, band), &colour) in series.iter().zip(colours) {
+        let (mean, _) = pick(band);
+        let idx = sample_indices(band.len(), MAX_POINTS);
+        let points = idx.iter().map(|&i| (band.steps[i] as f64, mean[i]));
+        chart
+            .draw_series(LineSeries::new(points, colour.stroke_width(3)))
+            .map_err(draw_err)?
+            .label(name.as_str())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 26, y)], colour.stroke_width(4))
+            });
+    }
+    if !series.is_empty() {
+        // Coverage curves rise from the lower left to the upper right, so the lower right
+        // corner is the one place they never are.
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .margin(12)
+            .label_font(text(18.0))
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(120, 120, 120))
+            .draw()
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+pub(super) mod tests {
+    use super::super::{dark_pixels, render_rgb, render_svg};
+    use super::*;
+
+    /// A rising curve `1 − e^{−t/τ}` ending when it reaches 0.99, with a per-trial `τ`.
+    fn trial(tau: f64, shared_lag: f64) -> Vec<(u64, f64, f64)> {
+        let mut s = Vec::new();
+        for t in 1..5000u64 {
+            let g = 1.0 - (-(t as f64) / tau).exp();
+            let sh = 1.0 - (-(t as f64) / (tau * shared_lag)).exp();
+            s.push((t, g, sh));
+            if sh >= 0.99 {
+                break;
+            }
+        }
+        s
+    }
+
+    pub(crate) fn sample(map: &str) -> CoveragePlotInput {
+        let band = |taus: &[f64], lag: f64| {
+            CoverageBand::from_trials(&taus.iter().map(|&t| trial(t, lag)).collect::<Vec<_>>())
+        };
+        CoveragePlotInput {
+            map: map.to_string(),
+            series: vec![
+                ("MACE".into(), band(&[300.0, 340.0, 420.0], 1.3)),
+                ("Rendezvous".into(), band(&[380.0, 420.0, 460.0], 1.1)),
+                ("Opportunistic".into(), band(&[280.0, 360.0, 520.0], 1.6)),
+            ],
+        }
+    }
+
+    #[test]
+    fn sample_indices_keep_ends_and_bound_the_count() {
+        assert_eq!(sample_indices(0, 10), Vec::<usize>::new());
+        assert_eq!(sample_indices(5, 10), vec![0, 1, 2, 3, 4]);
+        assert_eq!(sample_indices(10, 4), vec![0, 3, 6, 9]);
+        assert_eq!(sample_indices(11, 4), vec![0, 3, 6, 9, 10]);
+        assert!(sample_indices(100_000, MAX_POINTS).len() <= MAX_POINTS + 1);
+    }
+
+    #[test]
+    fn title_is_drawn_and_svg_names_panels_and_strategies() {
+        let titled = render_rgb(&sample("tunnels")).unwrap();
+        let untitled = render_rgb(&sample("")).unwrap();
+        let band = (titled.width() / 4, 4, 3 * titled.width() / 4, TITLE_PX - 4);
+        assert_eq!(dark_pixels(&untitled, band), 0);
+        assert!(dark_pixels(&titled, band) > 300);
+        let svg = render_svg(&sample("tunnels")).unwrap();
+        for want in ["Coverage over time: tunnels", "Global coverage", "Shared coverage", "MACE"] {
+            assert!(svg.contains(want), "missing {want}");
+        }
+        // Lines in the fixed strategy colours, bands as translucent polygons.
+        assert!(svg.contains("#0072B2") || svg.contains("#0072b2"), "MACE blue");
+        assert!(svg.contains("<polygon"));
+    }
+
+    #[test]
+    fn empty_input_still_draws_axes() {
+        let input = CoveragePlotInput { map: "empty".into(), series: vec![] };
+        let svg = render_svg(&input).unwrap();
+        assert!(svg.contains("shared coverage"));
+    }
+}

@@ -1,0 +1,256 @@
+//! Fig. 3 of the paper for one map: the exploration finish step of each strategy as a
+//! marker at the mean with min–max whiskers, in two panels — all trials (top) and the worst
+//! 25% of trials (bottom; whiskers from the smallest step inside the worst group to the
+//! overall maximum).
+
+use super::{Figure, Target, draw_err, strategy_colours, text, text_nudge_px, write_figure};
+use crate::stats::FinishStats;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::{Path, PathBuf};
+
+/// Suggested file stem: `finish_steps.png` / `finish_steps.svg` (add the map name when a
+/// run covers several maps, e.g. `finish_steps_maze`).
+pub const FINISH_STEM: &str = "finish_steps";
+
+/// What Fig. 3 shows for one map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinishPlotInput {
+    /// Map name, shown in the title (empty: no title).
+    pub map: String,
+    /// One entry per strategy, in the order they appear on the x axis.
+    pub strategies: Vec<(String, FinishStats)>,
+}
+
+/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
+///
+/// # Errors
+/// When a file cannot be written or drawing fails.
+pub fn write_finish_plot(
+    out_dir: &Path,
+    stem: &str,
+    input: &FinishPlotInput,
+) -> anyhow::Result<Vec<PathBuf>> {
+    write_figure(out_dir, stem, input)
+}
+
+const TITLE_PX: u32 = 56;
+const FOOTNOTE_PX: u32 = 30;
+
+impl Figure for FinishPlotInput {
+    fn size_px(&self) -> (u32, u32) {
+        let k = self.strategies.len() as u32;
+        (560 + 130 * k.max(1), 900)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> anyhow::Result<()> {
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (w, h) = self.size_px();
+        let (title, body) = root.split_vertically(TITLE_PX);
+        if !self.map.is_empty() {
+            let style = text(28.0).pos(Pos::new(HPos::Center, VPos::Center));
+            let label = format!("Exploration finish time: {}", self.map);
+            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
+            title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
+        }
+        let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
+        let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
+
+        let names: Vec<String> = self
+            .strategies
+            .iter()
+            .map(|(name, s)| if s.n_finished < s.n { format!("{name}*") } else { name.clone() })
+            .collect();
+        let colours = strategy_colours(&self.strategies.iter().map(|(n, _)| n).collect::<Vec<_>>());
+        let all: Vec<Whisker> = self
+            .strategies
+            .iter()
+            .map(|(_, s)| Whisker { mean: s.mean, lo: s.min, hi: s.max })
+            .collect();
+        let worst: Vec<Whisker> = self
+            .strategies
+            .iter()
+            .map(|(_, s)| Whisker { mean: s.worst25_mean, lo: s.worst25_min, hi: s.max })
+            .collect();
+        let all_caption = panel_caption("All trials", self, |s| s.n);
+        draw_panel(&upper, target, &all_caption, &names, &colours, &all)?;
+        let worst_caption = panel_caption("Worst 25% of trials", self, |s| s.worst25_n);
+        draw_panel(&lower, target, &worst_caption, &names, &colours, &worst)?;
+
+        if self.strategies.iter().any(|(_, s)| s.n_finished < s.n) {
+            let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
+            let note = "* includes trials that did not finish, counted at their last step";
+            let y = FOOTNOTE_PX as i32 / 2 + text_nudge_px(target, 16.0, VPos::Center);
+            footnote.draw(&Text::new(note, (16, y), style)).map_err(draw_err)?;
+        }
+        Ok(())
+    }
+}
+
+/// `"All trials (n = 20)"` when every strategy has the same count, else just the caption
+/// (the counts then differ and a single `n` would be wrong).
+fn panel_caption(base: &str, input: &FinishPlotInput, n: impl Fn(&FinishStats) -> usize) -> String {
+    let mut counts = input.strategies.iter().map(|(_, s)| n(s));
+    match counts.next() {
+        Some(first) if counts.all(|c| c == first) => format!("{base} (n = {first})"),
+        _ => base.to_string(),
+    }
+}
+
+/// One strategy's marker and whisker ends, in steps.
+#[derive(Debug, Clone, Copy)]
+struct Whisker {
+    mean: f64,
+    lo: f64,
+    hi: f64,
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    target: Target,
+    caption: &str,
+    names: &[String],
+    colours: &[RGBColor],
+    values: &[Whisker],
+) -> anyhow::Result<()> {
+    let k = values.len();
+    let finite = values.iter().flat_map(|v| [v.lo, v.hi, v.mean]).filter(|v| v.is_finite());
+    let (lo, hi) =
+        finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (y0, y1) = if lo.is_finite() {
+        // Room above and below so the caps and value labels are not cut by the frame; the
+        // axis need not start at 0 (differences of a few percent would vanish).
+        let pad = ((hi - lo) * 0.12).max(hi.abs() * 0.02).max(1.0);
+        ((lo - pad).max(0.0), hi + pad)
+    } else {
+        (0.0, 1.0)
+    };
+    let x_range = -0.5..(k.max(1) as f64 - 0.5);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, text(22.0))
+        .margin_left(14)
+        .margin_right(28)
+        .margin_top(4)
+        .margin_bottom(4)
+        .x_label_area_size(42)
+        .y_label_area_size(76)
+        .build_cartesian_2d(x_range, y0..y1)
+        .map_err(draw_err)?;
+    // Strategy names sit under integer positions; plotters asks for labels at "nice" points,
+    // which for a range of `k` units and at most `k + 1` labels are exactly the integers.
+    let label_for = |x: &f64| {
+        let i = x.round();
+        if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+            names[i as usize].clone()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(k + 1)
+        .x_label_formatter(&label_for)
+        .y_labels(6)
+        .y_label_formatter(&|y: &f64| format!("{y:.0}"))
+        .y_desc("finish step")
+        .label_style(text(18.0))
+        .axis_desc_style(text(18.0))
+        .bold_line_style(RGBColor(200, 200, 200))
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(draw_err)?;
+
+    if k == 0 {
+        let style = text(18.0).pos(Pos::new(HPos::Center, VPos::Center));
+        chart
+            .draw_series([Text::new("no trials", (0.0, (y0 + y1) / 2.0), style)])
+            .map_err(draw_err)?;
+        return Ok(());
+    }
+    for (i, (v, &colour)) in values.iter().zip(colours).enumerate() {
+        if !v.mean.is_finite() {
+            continue;
+        }
+        let x = i as f64;
+        let stroke = colour.stroke_width(3);
+        let cap = 0.12;
+        chart
+            .draw_series([
+                PathElement::new(vec![(x, v.lo), (x, v.hi)], stroke),
+                PathElement::new(vec![(x - cap, v.lo), (x + cap, v.lo)], stroke),
+                PathElement::new(vec![(x - cap, v.hi), (x + cap, v.hi)], stroke),
+            ])
+            .map_err(draw_err)?;
+        chart.draw_series([Circle::new((x, v.mean), 8, colour.filled())]).map_err(draw_err)?;
+        // The value sits right of the whisker caps, so it never runs into one (with a
+        // single worst trial the whisker collapses to a cap through the marker).
+        let cap_px =
+            chart.backend_coord(&(x + cap, v.mean)).0 - chart.backend_coord(&(x, v.mean)).0;
+        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
+        let offset = (cap_px + 8, text_nudge_px(target, 16.0, VPos::Center));
+        let label =
+            EmptyElement::at((x, v.mean)) + Text::new(format!("{:.0}", v.mean), offset, style);
+        chart.draw_series([label]).map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+pub(super) mod tests {
+    use super::super::{dark_pixels, render_rgb, render_svg};
+    use super::*;
+
+    pub(crate) fn sample(map: &str) -> FinishPlotInput {
+        let stats = |v: &[f64]| FinishStats::from_steps(v).unwrap();
+        FinishPlotInput {
+            map: map.to_string(),
+            strategies: vec![
+                ("MACE".into(), stats(&[2900.0, 3100.0, 3050.0, 3400.0])),
+                ("Rendezvous".into(), stats(&[3300.0, 3500.0, 3650.0, 3900.0])),
+                ("Opportunistic".into(), stats(&[2800.0, 3200.0, 3300.0, 4300.0])),
+            ],
+        }
+    }
+
+    #[test]
+    fn title_text_is_drawn_into_the_png() {
+        let titled = render_rgb(&sample("maze")).unwrap();
+        let untitled = render_rgb(&sample("")).unwrap();
+        let (w, _) = titled.dimensions();
+        let band = (w / 4, 4, 3 * w / 4, TITLE_PX - 4);
+        let with = dark_pixels(&titled, band);
+        let without = dark_pixels(&untitled, band);
+        assert_eq!(without, 0, "nothing else lives in the title band");
+        assert!(with > 300, "title glyphs should darken many pixels, got {with}");
+        // The panel captions and axis labels are text too: the body must differ between a
+        // plot and itself only where the title is, so compare something outside the band.
+        let body = (0, TITLE_PX + 10, w, titled.height());
+        assert_eq!(dark_pixels(&titled, body), dark_pixels(&untitled, body));
+    }
+
+    #[test]
+    fn svg_has_title_and_every_strategy_label() {
+        let svg = render_svg(&sample("maze")).unwrap();
+        for want in ["Exploration finish time: maze", "MACE", "Rendezvous", "Opportunistic"] {
+            assert!(svg.contains(want), "missing {want}");
+        }
+        assert!(svg.contains("font-family=\"sans-serif\""));
+        assert!(svg.contains("All trials (n = 4)") && svg.contains("Worst 25% of trials (n = 1)"));
+    }
+
+    #[test]
+    fn unfinished_trials_get_a_footnote_and_empty_input_draws() {
+        let mut input = sample("maze");
+        input.strategies[2].1 = FinishStats::from_trials(&[(100.0, true), (400.0, false)]).unwrap();
+        let svg = render_svg(&input).unwrap();
+        assert!(svg.contains("Opportunistic*") && svg.contains("did not finish"));
+        let empty = FinishPlotInput { map: "maze".into(), strategies: vec![] };
+        assert!(render_svg(&empty).unwrap().contains("no trials"));
+    }
+}

@@ -1,0 +1,262 @@
+//! The paper's result figures (Sec. V, Figs. 3–6) drawn with plotters, each written as a PNG
+//! and an SVG from one drawing function generic over the backend. Inputs are plain structs
+//! of numbers the caller fills from its trial results; this module computes no statistics
+//! (see [`crate::stats`]) and decides no file names beyond `<stem>.png` / `<stem>.svg`.
+//!
+//! | figure | function | suggested stem |
+//! |---|---|---|
+//! | Fig. 3, finish steps per strategy (all / worst 25%) | [`write_finish_plot`] | [`FINISH_STEM`] |
+//! | Fig. 4, global and shared coverage over time | [`write_coverage_plot`] | [`COVERAGE_STEM`] |
+//! | Fig. 5, top-5% CFB edges on the map | [`write_cfb_map_plot`] | [`CFB_MAP_STEM`] |
+//! | Fig. 6, top-5% CFB mean against `P_encounter` | [`write_cfb_scatter_plot`] | [`CFB_SCATTER_STEM`] |
+//!
+//! Text uses the embedded font of [`fonts`], so PNGs need no system fonts.
+
+// Not yet called from `mace run`; the lead wires it in. Remove once used.
+#![allow(dead_code, unused_imports)]
+
+mod cfb;
+mod coverage;
+mod finish;
+pub mod fonts;
+
+pub use cfb::{
+    CFB_MAP_STEM, CFB_SCATTER_STEM, CfbEdge, CfbMapInput, CfbScatterInput, CfbScatterPoint,
+    write_cfb_map_plot, write_cfb_scatter_plot,
+};
+pub use coverage::{COVERAGE_STEM, CoveragePlotInput, write_coverage_plot};
+pub use finish::{FINISH_STEM, FinishPlotInput, write_finish_plot};
+
+use anyhow::Context as _;
+use image::RgbImage;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Which backend a [`Figure`] is being drawn on, for the few things the two cannot share
+/// (an embedded raster image: the bitmap blits it, the SVG gets an `<image>` element).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Target {
+    Bitmap,
+    Svg,
+}
+
+/// One figure, drawable on any plotters backend.
+trait Figure {
+    /// Canvas size in pixels (SVG user units).
+    fn size_px(&self) -> (u32, u32);
+
+    /// Draws the whole figure on `root`, which is `size_px()` large.
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> anyhow::Result<()>;
+
+    /// Rewrites the finished SVG text (the map figure swaps in its raster background here).
+    fn finish_svg(&self, svg: String) -> anyhow::Result<String> {
+        Ok(svg)
+    }
+}
+
+/// Turns a plotters error, whose backend error type is generic, into an `anyhow` error.
+fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow::Error {
+    anyhow::anyhow!("drawing the plot failed: {e}")
+}
+
+/// Renders `fig` into an RGB image.
+fn render_rgb(fig: &impl Figure) -> anyhow::Result<RgbImage> {
+    fonts::ensure_registered()?;
+    let (w, h) = fig.size_px();
+    let mut buf = vec![255u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        fig.draw(&root, Target::Bitmap)?;
+        root.present().map_err(draw_err)?;
+    }
+    RgbImage::from_raw(w, h, buf).context("plot buffer has the wrong size")
+}
+
+/// Renders `fig` as SVG text.
+fn render_svg(fig: &impl Figure) -> anyhow::Result<String> {
+    fonts::ensure_registered()?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, fig.size_px()).into_drawing_area();
+        fig.draw(&root, Target::Svg)?;
+        root.present().map_err(draw_err)?;
+    }
+    fig.finish_svg(svg)
+}
+
+/// PNG bytes of `img`.
+fn encode_png(img: &RgbImage) -> anyhow::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .context("encoding PNG")?;
+    Ok(bytes)
+}
+
+/// Writes `<out_dir>/<stem>.png` and `<out_dir>/<stem>.svg` (creating `out_dir`) and returns
+/// their paths, PNG first.
+fn write_figure(out_dir: &Path, stem: &str, fig: &impl Figure) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out_dir)
+        .with_context(|| format!("creating directory {}", out_dir.display()))?;
+    let png_path = out_dir.join(format!("{stem}.png"));
+    let svg_path = out_dir.join(format!("{stem}.svg"));
+    let png = encode_png(&render_rgb(fig)?)?;
+    std::fs::write(&png_path, png).with_context(|| format!("writing {}", png_path.display()))?;
+    let svg = render_svg(fig)?;
+    std::fs::write(&svg_path, svg).with_context(|| format!("writing {}", svg_path.display()))?;
+    Ok(vec![png_path, svg_path])
+}
+
+/// A text style in the embedded font.
+///
+/// plotters truncates the pen position to whole pixels after every glyph, so a string of
+/// digits gets uneven gaps unless the digit advance (0.503 × size for this font) is close
+/// to a whole number of pixels. Sizes 16, 18, 20, 22, 24, 26 and 28 are; 17, 19, 21 are not
+/// ("0.02 0"), which is why the figures use even sizes only.
+fn text(size_px: f64) -> TextStyle<'static> {
+    (fonts::family(), size_px).into_font().color(&BLACK)
+}
+
+/// How far to move text down, in pixels, so that it sits where its anchor says. plotters'
+/// `ab_glyph` renderer puts the baseline half the font size below the top of the layout
+/// box, which draws capitals and digits about a fifth of the size too high on bitmaps
+/// (SVG viewers place text themselves and need no correction). Only text this module
+/// places itself is corrected; axis labels drawn by plotters keep the small offset.
+fn text_nudge_px(target: Target, size_px: f64, v: plotters::style::text_anchor::VPos) -> i32 {
+    use plotters::style::text_anchor::VPos;
+    if target == Target::Svg {
+        return 0;
+    }
+    let k = match v {
+        VPos::Top => 0.12,
+        VPos::Center => 0.2,
+        VPos::Bottom => 0.0,
+    };
+    (k * size_px).round() as i32
+}
+
+/// Okabe–Ito colours (distinguishable with the common colour-vision deficiencies).
+const OI_BLUE: RGBColor = RGBColor(0, 114, 178);
+const OI_VERMILLION: RGBColor = RGBColor(213, 94, 0);
+const OI_GREEN: RGBColor = RGBColor(0, 158, 115);
+const OI_ORANGE: RGBColor = RGBColor(230, 159, 0);
+const OI_PURPLE: RGBColor = RGBColor(204, 121, 167);
+const OI_SKY: RGBColor = RGBColor(86, 180, 233);
+const OI_BLACK: RGBColor = RGBColor(0, 0, 0);
+
+/// Colours for strategies other than the three fixed ones, in order of appearance.
+const FALLBACK: [RGBColor; 4] = [OI_ORANGE, OI_PURPLE, OI_SKY, OI_BLACK];
+
+/// The colour of each strategy in `names`: MACE blue, Rendezvous vermillion, Opportunistic
+/// green (matched case-insensitively), so a strategy looks the same in every figure; any
+/// other name takes the next fallback colour.
+fn strategy_colours<S: AsRef<str>>(names: &[S]) -> Vec<RGBColor> {
+    let mut next_fallback = 0;
+    names
+        .iter()
+        .map(|name| match name.as_ref().to_ascii_lowercase().as_str() {
+            "mace" => OI_BLUE,
+            "rendezvous" => OI_VERMILLION,
+            "opportunistic" => OI_GREEN,
+            _ => {
+                let c = FALLBACK[next_fallback % FALLBACK.len()];
+                next_fallback += 1;
+                c
+            }
+        })
+        .collect()
+}
+
+/// Number of pixels in `(x0, y0, x1, y1)` (end-exclusive, clipped to the image) whose
+/// darkest channel is below 100: text and lines, not white or light grid lines.
+#[cfg(test)]
+fn dark_pixels(img: &RgbImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> usize {
+    let (w, h) = img.dimensions();
+    let mut n = 0;
+    for y in y0..y1.min(h) {
+        for x in x0..x1.min(w) {
+            let p = img.get_pixel(x, y).0;
+            if p.iter().all(|&c| c < 100) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_writer_writes_a_png_and_an_svg() {
+        let dir = std::env::temp_dir().join(format!("mace-plots-test-{}", std::process::id()));
+        let truth = mace_core::formats::ascii::parse("#####\n#...#\n#####\n").unwrap().truth;
+        let edge =
+            CfbEdge::between_cells(mace_core::Cell::new(1, 1), mace_core::Cell::new(3, 1), 1.0);
+        let map =
+            CfbMapInput { map: "m".into(), truth: &truth, edges: vec![edge], value_range: None };
+        let scatter = CfbScatterInput {
+            title: "t".into(),
+            points: vec![CfbScatterPoint {
+                label: "m".into(),
+                p_encounter: 0.1,
+                cfb_top5_mean: 0.2,
+            }],
+        };
+        let mut written = Vec::new();
+        written.extend(write_finish_plot(&dir, FINISH_STEM, &finish::tests::sample("m")).unwrap());
+        written.extend(
+            write_coverage_plot(&dir, COVERAGE_STEM, &coverage::tests::sample("m")).unwrap(),
+        );
+        written.extend(write_cfb_map_plot(&dir, CFB_MAP_STEM, &map).unwrap());
+        written.extend(write_cfb_scatter_plot(&dir, CFB_SCATTER_STEM, &scatter).unwrap());
+        let names: Vec<String> =
+            written.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+        assert_eq!(
+            names,
+            [
+                "finish_steps.png",
+                "finish_steps.svg",
+                "coverage.png",
+                "coverage.svg",
+                "cfb_top5.png",
+                "cfb_top5.svg",
+                "cfb_vs_p_encounter.png",
+                "cfb_vs_p_encounter.svg",
+            ]
+        );
+        for path in &written {
+            if path.extension().is_some_and(|e| e == "png") {
+                let img = image::open(path).unwrap().to_rgb8();
+                assert!(img.width() >= 500 && img.height() >= 300, "{}", path.display());
+            } else {
+                let svg = std::fs::read_to_string(path).unwrap();
+                assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+            }
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn unwritable_directory_is_an_error_naming_it() {
+        let file = std::env::temp_dir().join(format!("mace-plots-file-{}", std::process::id()));
+        std::fs::write(&file, b"not a directory").unwrap();
+        let err = write_finish_plot(&file, "x", &finish::tests::sample("m")).unwrap_err();
+        assert!(format!("{err:#}").contains(&file.display().to_string()), "{err:#}");
+        std::fs::remove_file(&file).unwrap();
+    }
+
+    #[test]
+    fn fixed_strategies_keep_their_colours_and_others_differ() {
+        let c = strategy_colours(&["Opportunistic", "x", "MACE", "y", "rendezvous"]);
+        assert_eq!(c[0], OI_GREEN);
+        assert_eq!(c[2], OI_BLUE);
+        assert_eq!(c[4], OI_VERMILLION);
+        assert_eq!((c[1], c[3]), (FALLBACK[0], FALLBACK[1]));
+    }
+}
