@@ -9,8 +9,10 @@ mod mapload;
 // Not wired into `mace run` yet (the simulation's observer will drive it), hence the allow.
 #[allow(dead_code, unused_imports)]
 mod mcap_log;
+mod plots;
 mod render;
 mod shipped;
+mod stats;
 
 use clap::Parser;
 use std::io::Write;
