@@ -480,6 +480,79 @@ fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::{FrontierConfig, SimConfig, WindowConfig};
+    use crate::strategy::Strategy;
+    use mace_core::formats::ascii;
+    use mace_core::grid::TruthGrid;
+
+    /// A long room; robot 0 knows all of it but a pocket on the top row, whose edge is the
+    /// only frontier.
+    const ROOM: &str = "
+        ################################################################################
+        #..............................................................................#
+        #..............................................................................#
+        #..............................................................................#
+        ################################################################################
+    ";
+
+    fn scenario(truth: &TruthGrid, corridor: Vec<Cell>, budget_steps: u64) -> Option<Target> {
+        let cfg = SimConfig {
+            team_size: 2,
+            lidar_range_m: 3.0,
+            frontier: FrontierConfig { min_cells: 1, ..FrontierConfig::default() },
+            windows: WindowConfig {
+                interval_steps: 100,
+                lookahead_steps: 60,
+                slack_steps: 5,
+                ..WindowConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let mut trial =
+            Trial::new("room", truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
+        let r = &mut trial.robots[0];
+        let geom = *truth.geometry();
+        let before = r.journal.len();
+        for i in 0..geom.len() {
+            let c = geom.cell(i);
+            let pocket = c.y == 1 && (40..=44).contains(&c.x);
+            if !pocket && r.belief.at(i) == Belief::Unknown {
+                r.belief.set(i, truth.at(i).into());
+                r.journal.push(i as u32);
+            }
+        }
+        r.absorb_journal_tail(before, |_| ());
+        r.windows[1].t_c = trial.t + budget_steps;
+        r.windows[1].corridor = corridor;
+        r.clear_target();
+        plan(&mut trial, 0)
+    }
+
+    #[test]
+    fn a_cheap_detour_is_taken() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        // Frontier ~32 cells ahead, corridor 6 beyond it: 38 of a 50-step budget.
+        let t = scenario(&truth, vec![Cell::new(48, 2), Cell::new(49, 2)], 50).unwrap();
+        assert_eq!(t.kind, TargetKind::Detour { teammate: 1 }, "{t:?}");
+        assert!((39..=45).contains(&t.cell.x), "the first waypoint is the frontier: {t:?}");
+    }
+
+    #[test]
+    fn an_expensive_detour_is_not_taken() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        // The corridor is 68 cells away: more than the 50-step budget plus 5 of slack.
+        let t = scenario(&truth, vec![Cell::new(78, 2), Cell::new(77, 3)], 50).unwrap();
+        assert_eq!(t.kind, TargetKind::Frontier, "{t:?}");
+    }
+
+    #[test]
+    fn a_late_but_reachable_corridor_uses_the_slack() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        // 20 cells away with 17 steps left and 5 of slack: straight to the corridor.
+        let t = scenario(&truth, vec![Cell::new(30, 3)], 17).unwrap();
+        assert_eq!(t.kind, TargetKind::CommPoint { teammate: 1 }, "{t:?}");
+        assert_eq!(t.cell, Cell::new(30, 3));
+    }
 
     #[test]
     fn pair_indices_are_distinct() {

@@ -1,0 +1,288 @@
+//! Whole-trial invariants, checked step by step by an observer that recomputes what each
+//! robot may know from first principles (its own line of sight, and teammates it was in
+//! communication with), and batch determinism across thread counts.
+
+use mace_core::comm::CommModel;
+use mace_core::grid::{Belief, Cell, Truth, TruthGrid};
+use mace_core::mapgen::maze::{self, MazeParams};
+use mace_core::mapgen::urban::{self, UrbanParams};
+use mace_core::visibility::{FovScratch, for_each_visible};
+use mace_sim::batch::{BatchMap, run_batch, trial_specs};
+use mace_sim::{Event, SimConfig, StepObserver, Strategy, Trial, TrialResult, start_cell};
+
+fn small_maze(seed: u64) -> TruthGrid {
+    maze::generate(&MazeParams { seed, width_m: 72, height_m: 64, ..MazeParams::default() })
+        .unwrap()
+}
+
+fn small_urban(seed: u64) -> TruthGrid {
+    urban::generate(&UrbanParams { seed, width_m: 140, height_m: 110, ..UrbanParams::default() })
+        .unwrap()
+}
+
+fn config_for(truth: &TruthGrid) -> SimConfig {
+    SimConfig::scaled_for(truth.geometry().extent_m())
+}
+
+/// Recomputes, independently of the engine, which cells each robot may know, and checks the
+/// engine against it after every step.
+struct Checker {
+    /// `possible[i][cell]`: robot `i` saw the cell or was linked to someone who could know it.
+    possible: Vec<Vec<bool>>,
+    prev_pos: Vec<Cell>,
+    fov: FovScratch,
+    steps: u64,
+    exchanges: u64,
+}
+
+impl Checker {
+    fn new() -> Self {
+        Self {
+            possible: Vec::new(),
+            prev_pos: Vec::new(),
+            fov: FovScratch::new(),
+            steps: 0,
+            exchanges: 0,
+        }
+    }
+
+    fn see(&mut self, trial: &Trial<'_>) {
+        let truth = trial.truth();
+        let geom = *truth.geometry();
+        let range = trial.config().lidar_range_m / geom.resolution_m();
+        for (i, r) in trial.robots().iter().enumerate() {
+            let possible = &mut self.possible[i];
+            for_each_visible(
+                r.pos,
+                range,
+                &geom,
+                |c| truth.is_blocked(c),
+                &mut self.fov,
+                |c| {
+                    possible[geom.idx(c)] = true;
+                },
+            );
+        }
+    }
+
+    fn check(&self, trial: &Trial<'_>) {
+        let truth = trial.truth();
+        let t = trial.step_count();
+        for (i, r) in trial.robots().iter().enumerate() {
+            assert_eq!(truth.get(r.pos), Some(Truth::Free), "step {t}: robot {i} on {:?}", r.pos);
+            for (k, &b) in r.belief.cells().iter().enumerate() {
+                match (b, truth.at(k)) {
+                    (Belief::Unknown, _) => continue,
+                    (Belief::Free, Truth::Occupied) | (Belief::Occupied, Truth::Free) => {
+                        panic!("step {t}: robot {i} contradicts truth at cell {k}")
+                    }
+                    _ => {}
+                }
+                assert!(
+                    self.possible[i][k],
+                    "step {t}: robot {i} knows cell {k} it could not know"
+                );
+            }
+        }
+    }
+}
+
+impl StepObserver for Checker {
+    fn on_start(&mut self, trial: &Trial<'_>) {
+        let n = trial.robots().len();
+        self.possible = vec![vec![false; trial.truth().len()]; n];
+        self.see(trial);
+        self.prev_pos = trial.robots().iter().map(|r| r.pos).collect();
+        self.check(trial);
+    }
+
+    fn on_step(&mut self, trial: &Trial<'_>, events: &[Event]) {
+        // The exchange of this step used the links at the positions before the move.
+        let cfg = trial.config();
+        let truth = trial.truth();
+        let res = truth.geometry().resolution_m();
+        let n = self.prev_pos.len();
+        let linked = |a: usize, b: usize| {
+            cfg.comm.in_comms(self.prev_pos[a], self.prev_pos[b], res, |c| truth.is_blocked(c))
+        };
+        // Components of the link graph (subteams).
+        let mut comp: Vec<usize> = (0..n).collect();
+        for _ in 0..n {
+            for a in 0..n {
+                for b in 0..n {
+                    if a != b && linked(a, b) && comp[b] < comp[a] {
+                        comp[a] = comp[b];
+                    }
+                }
+            }
+        }
+        let before = self.possible.clone();
+        for a in 0..n {
+            for b in 0..n {
+                // With relays a robot may learn from its whole subteam, otherwise only from
+                // direct links, and only what the other knew before this step.
+                let reach = if cfg.multi_hop { comp[a] == comp[b] } else { linked(a, b) };
+                if a != b && reach {
+                    for (p, &q) in self.possible[a].iter_mut().zip(&before[b]) {
+                        *p |= q;
+                    }
+                }
+            }
+        }
+        for e in events {
+            if let Event::Exchange { members, .. } = e {
+                self.exchanges += 1;
+                assert!(
+                    members.iter().all(|&m| comp[m] == comp[members[0]]),
+                    "step {}: exchange among {members:?}, which are not in communication",
+                    trial.step_count()
+                );
+            }
+        }
+        self.see(trial);
+        self.prev_pos = trial.robots().iter().map(|r| r.pos).collect();
+        self.check(trial);
+        self.steps += 1;
+    }
+}
+
+fn run_checked(
+    truth: &TruthGrid,
+    cfg: &SimConfig,
+    strategy: Strategy,
+    seed: u64,
+) -> (TrialResult, Checker) {
+    let start = start_cell(truth, seed).unwrap();
+    let trial = Trial::new("test", truth, start, cfg, strategy, seed).unwrap();
+    let mut checker = Checker::new();
+    let result = trial.run(&mut checker);
+    (result, checker)
+}
+
+#[test]
+fn every_strategy_keeps_the_invariants_and_finishes() {
+    for (name, truth) in [("maze", small_maze(7)), ("urban", small_urban(3))] {
+        let cfg = config_for(&truth);
+        for strategy in Strategy::ALL {
+            for seed in 0..2 {
+                let (r, checker) = run_checked(&truth, &cfg, strategy, seed);
+                assert!(
+                    r.finished,
+                    "{name} {strategy} seed {seed}: not finished after {} steps",
+                    r.steps
+                );
+                assert!(r.steps < cfg.max_steps);
+                assert!(r.shared_coverage >= cfg.coverage_target);
+                assert_eq!(checker.steps, r.steps);
+                assert!(
+                    checker.exchanges > 0,
+                    "{name} {strategy} seed {seed}: the team never exchanged"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn other_communication_models_keep_the_invariants() {
+    let truth = small_maze(11);
+    let base = config_for(&truth);
+    let models = [
+        CommModel::Disk { range_m: 30.0 },
+        CommModel::attenuation_default(),
+        CommModel::LineOfSight { range_m: 40.0 },
+    ];
+    for (k, model) in models.into_iter().enumerate() {
+        // The last one also exchanges over direct links only.
+        let cfg = SimConfig { comm: model, multi_hop: k != 2, ..base.clone() };
+        for strategy in Strategy::ALL {
+            let (r, _) = run_checked(&truth, &cfg, strategy, 5);
+            assert!(r.finished, "{model:?} {strategy}: not finished after {} steps", r.steps);
+        }
+    }
+}
+
+/// The two robots of a pair hold the same window time, missed count and corridor after
+/// every step, across encounters and misses.
+#[test]
+fn pair_schedules_stay_identical() {
+    struct PairCheck {
+        misses: u32,
+        schedules: u32,
+    }
+    impl StepObserver for PairCheck {
+        fn on_step(&mut self, trial: &Trial<'_>, events: &[Event]) {
+            let robots = trial.robots();
+            let t = trial.step_count();
+            for a in 0..robots.len() {
+                for b in a + 1..robots.len() {
+                    let (wa, wb) = (&robots[a].windows[b], &robots[b].windows[a]);
+                    assert_eq!(wa.t_c, wb.t_c, "step {t}: t_c of {a}-{b}");
+                    assert_eq!(wa.missed, wb.missed, "step {t}: missed of {a}-{b}");
+                    assert_eq!(wa.corridor, wb.corridor, "step {t}: corridor of {a}-{b}");
+                }
+            }
+            for e in events {
+                match e {
+                    Event::WindowMissed { .. } => self.misses += 1,
+                    Event::WindowScheduled { .. } => self.schedules += 1,
+                    _ => {}
+                }
+            }
+        }
+    }
+    let mut check = PairCheck { misses: 0, schedules: 0 };
+    for (truth, seed) in [(small_maze(7), 1), (small_urban(3), 0), (small_urban(4), 2)] {
+        let cfg = config_for(&truth);
+        let start = start_cell(&truth, seed).unwrap();
+        let r = Trial::new("t", &truth, start, &cfg, Strategy::Mace, seed).unwrap().run(&mut check);
+        assert!(r.finished);
+    }
+    assert!(
+        check.schedules > 0 && check.misses > 0,
+        "the trials must exercise both encounters and misses"
+    );
+}
+
+#[test]
+fn batch_results_do_not_depend_on_thread_count() {
+    let (maze, urban) = (small_maze(2), small_urban(1));
+    let maps = vec![
+        BatchMap { name: "maze".into(), config: config_for(&maze), truth: maze },
+        BatchMap { name: "urban".into(), config: config_for(&urban), truth: urban },
+    ];
+    let specs = trial_specs(maps.len(), &Strategy::ALL, &[0, 1]);
+    let run = |threads: usize| -> Vec<TrialResult> {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| run_batch(&maps, &specs, |_, _| ()))
+            .into_iter()
+            .map(|r| r.unwrap().deterministic_part())
+            .collect()
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one.len(), specs.len());
+    assert_eq!(one, two);
+    // Results come back in spec order.
+    for (r, s) in one.iter().zip(&specs) {
+        assert_eq!(
+            (r.strategy, r.seed, r.map.as_str()),
+            (s.strategy, s.seed, maps[s.map].name.as_str())
+        );
+    }
+}
+
+#[test]
+fn the_same_seed_starts_every_strategy_in_the_same_cell() {
+    let truth = small_urban(5);
+    let cfg = config_for(&truth);
+    let starts: Vec<Cell> = Strategy::ALL
+        .iter()
+        .map(|&s| {
+            let start = start_cell(&truth, 9).unwrap();
+            Trial::new("t", &truth, start, &cfg, s, 9).unwrap().result().start
+        })
+        .collect();
+    assert!(starts.windows(2).all(|w| w[0] == w[1]));
+    assert_ne!(start_cell(&truth, 9), start_cell(&truth, 10));
+}
