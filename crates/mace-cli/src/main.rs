@@ -4,6 +4,7 @@
 //! `error: <file>: line 3: row has 2 cells, expected 3`.
 
 mod commands;
+mod configload;
 mod error;
 mod mapload;
 // Not wired into `mace run` yet (the simulation's observer will drive it), hence the allow.

@@ -3,6 +3,7 @@
 //! Nothing here reads files or knows about time: parsers take bytes, planners take grids.
 //! See `ARCHITECTURE.md` at the repository root for how the pieces fit together.
 
+pub mod analysis;
 pub mod auction;
 pub mod comm;
 pub mod connectivity;

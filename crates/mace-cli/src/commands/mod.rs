@@ -2,6 +2,7 @@
 //! function that writes its report to `out` and returns the exit status for success paths
 //! (failures are `Err`, classified by [`crate::error`]).
 
+pub mod analyze;
 pub mod map;
 pub mod maps;
 pub mod scen;
@@ -19,6 +20,9 @@ pub enum Command {
     Map(map::Args),
     /// Check a MovingAI scenario file's optimal path lengths on a map.
     Scen(scen::Args),
+    /// Connectivity metrics of a map: graph sizes, top-5 % current-flow betweenness,
+    /// P_encounter.
+    Analyze(analyze::Args),
     /// Solve budgeted vehicle-orienteering instances (the MACE detour planner on its own).
     Vop(vop::VopArgs),
 }
@@ -32,6 +36,7 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         Command::Maps(args) => maps::run(args, out),
         Command::Map(args) => map::run(args, out),
         Command::Scen(args) => scen::run(args, out),
+        Command::Analyze(args) => analyze::run(args, out),
         Command::Vop(args) => {
             // Every failure of `vop` is about its input file or arguments.
             vop::run_to(args, out).map_err(|e| crate::error::bad_input(format!("{e:#}")))?;

@@ -1,0 +1,161 @@
+//! `mace analyze --map NAME|PATH`: the connectivity metrics of paper Sec. V-D on the true map
+//! — `|V|`, `|E_move|`, `|E_comm|`, the mean current-flow betweenness of the top 5 % of
+//! `G_move` edges, `P_encounter` — and optionally the graph itself as JSON.
+
+use crate::error::{BadInputExt, bad_input};
+use crate::mapload;
+use anyhow::Context;
+use mace_core::analysis::{MapAnalysis, TOP_FRACTION};
+use mace_sim::SimConfig;
+use serde::Serialize;
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Arguments of `mace analyze`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A shipped map name or a path to a .map, .yaml or .txt file.
+    #[arg(long)]
+    pub map: String,
+    /// A YAML config whose `comm` model and `windows.graph_spacing_m` are used (default: the
+    /// shipped map's config, or the size-scaled defaults).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Lattice spacing of the graphs in metres (overrides the config).
+    #[arg(long)]
+    pub spacing_m: Option<f64>,
+    /// Write the graphs as JSON: vertices with coordinates, both edge lists, each move edge's
+    /// CFB value.
+    #[arg(long)]
+    pub graph_out: Option<PathBuf>,
+}
+
+#[derive(Serialize)]
+struct GraphJson<'a> {
+    map: &'a str,
+    resolution_m: f64,
+    spacing_m: f64,
+    comm: &'a mace_core::comm::CommModel,
+    vertices: Vec<VertexJson>,
+    move_edges: Vec<MoveEdgeJson>,
+    comm_edges: &'a [(u32, u32)],
+    cfb_top5_mean: f64,
+    p_encounter: f64,
+}
+
+#[derive(Serialize)]
+struct VertexJson {
+    id: u32,
+    cell: [i32; 2],
+    x_m: f64,
+    y_m: f64,
+}
+
+#[derive(Serialize)]
+struct MoveEdgeJson {
+    u: u32,
+    v: u32,
+    length_m: f64,
+    /// `null` for edges outside the largest connected component.
+    cfb: Option<f64>,
+}
+
+/// Runs the analysis and prints the metrics.
+///
+/// # Errors
+/// Bad input for an unknown map, unreadable files or bad values; internal failure otherwise.
+pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
+    let map = mapload::load(&args.map)?;
+    let resolved = crate::configload::resolve(&map, args.config.as_deref())?;
+    let cfg = resolved.config;
+    let res = map.truth.geometry().resolution_m();
+    let spacing_m = args.spacing_m.unwrap_or(cfg.windows.graph_spacing_m);
+    if !(spacing_m.is_finite() && spacing_m >= res) {
+        return Err(bad_input(format!(
+            "--spacing-m {spacing_m}: must be at least the map resolution ({res} m)"
+        )));
+    }
+    let spacing_cells = (spacing_m / res).round() as u32;
+    let started = Instant::now();
+    let a = MapAnalysis::compute(&map.truth, spacing_cells, &cfg.comm)
+        .bad_input(|| format!("map `{}`: cannot analyse", map.name))?;
+    let secs = started.elapsed().as_secs_f64();
+    writeln!(out, "config              {}", resolved.source)?;
+    write_report(out, &map.name, &cfg, spacing_m, &a, secs)?;
+    if let Some(path) = &args.graph_out {
+        let json = graph_json(&map.name, &map.truth, spacing_m, &cfg, &a);
+        let text = serde_json::to_string(&json).context("encoding the graph")?;
+        std::fs::write(path, text).bad_input(|| format!("{}: cannot write", path.display()))?;
+        writeln!(out, "wrote {}", path.display())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_report(
+    out: &mut dyn Write,
+    name: &str,
+    cfg: &SimConfig,
+    spacing_m: f64,
+    a: &MapAnalysis,
+    secs: f64,
+) -> anyhow::Result<()> {
+    let v = a.graph.vertex_count();
+    writeln!(out, "map                 {name}")?;
+    writeln!(out, "lattice spacing     {spacing_m} m")?;
+    writeln!(out, "comm model          {}", serde_json::to_string(&cfg.comm)?)?;
+    writeln!(out, "|V|                 {v}")?;
+    writeln!(out, "|E_move|            {}", a.move_edges.len())?;
+    writeln!(out, "|E_comm|            {}", a.comm_edges.len())?;
+    if a.component_vertices != v {
+        writeln!(
+            out,
+            "largest component   {} of {v} vertices (CFB computed on it)",
+            a.component_vertices
+        )?;
+    }
+    writeln!(out, "top-{:.0}% CFB mean    {:.6}", TOP_FRACTION * 100.0, a.cfb_top_mean)?;
+    writeln!(out, "P_encounter         {:.6}", a.p_encounter)?;
+    writeln!(out, "time                {secs:.2} s")?;
+    Ok(())
+}
+
+fn graph_json<'a>(
+    name: &'a str,
+    truth: &mace_core::TruthGrid,
+    spacing_m: f64,
+    cfg: &'a SimConfig,
+    a: &'a MapAnalysis,
+) -> GraphJson<'a> {
+    let geom = truth.geometry();
+    let vertices = (0..a.graph.vertex_count() as u32)
+        .map(|id| {
+            let c = a.graph.cell(id);
+            let [x_m, y_m] = geom.cell_center_m(c);
+            VertexJson { id, cell: [c.x, c.y], x_m, y_m }
+        })
+        .collect();
+    let move_edges = a
+        .move_edges
+        .iter()
+        .zip(&a.cfb)
+        .map(|(&(u, v), &cfb)| MoveEdgeJson {
+            u,
+            v,
+            length_m: a.graph.cell(u).dist_cells(a.graph.cell(v)) * geom.resolution_m(),
+            cfb,
+        })
+        .collect();
+    GraphJson {
+        map: name,
+        resolution_m: geom.resolution_m(),
+        spacing_m,
+        comm: &cfg.comm,
+        vertices,
+        move_edges,
+        comm_edges: &a.comm_edges,
+        cfb_top5_mean: a.cfb_top_mean,
+        p_encounter: a.p_encounter,
+    }
+}
