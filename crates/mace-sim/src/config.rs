@@ -349,6 +349,36 @@ mod tests {
         assert_eq!(e.field, "coverage_target");
     }
 
+    /// `docs/config.md` documents every field a config can hold.
+    #[test]
+    fn every_field_is_documented() {
+        let doc = include_str!("../../../docs/config.md");
+        let value: serde_yaml::Value =
+            serde_yaml::from_str(&SimConfig::default().to_yaml()).unwrap();
+        fn keys(v: &serde_yaml::Value, prefix: &str, out: &mut Vec<String>) {
+            if let serde_yaml::Value::Mapping(m) = v {
+                for (k, v) in m {
+                    let k = k.as_str().unwrap_or_default();
+                    let path =
+                        if prefix.is_empty() { k.to_string() } else { format!("{prefix}.{k}") };
+                    out.push(path.clone());
+                    keys(v, &path, out);
+                }
+            }
+        }
+        let mut all = Vec::new();
+        keys(&value, "", &mut all);
+        for path in all {
+            let leaf = path.rsplit('.').next().unwrap();
+            let section = path.split('.').next().unwrap();
+            assert!(
+                doc.contains(&format!("`{path}"))
+                    || (doc.contains(&format!("`{section}")) && doc.contains(leaf)),
+                "docs/config.md does not document `{path}`"
+            );
+        }
+    }
+
     #[test]
     fn scaling_follows_the_diagonal() {
         let c = SimConfig::scaled_for([500.0, 500.0]);

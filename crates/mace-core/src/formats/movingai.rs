@@ -12,7 +12,10 @@ use crate::grid::{Grid, GridGeometry, Truth, TruthGrid};
 /// A [`FormatError`] naming the line: a missing or malformed header, a row of the wrong
 /// length, an unknown character, too few rows or text after the last row.
 pub fn parse(text: &str) -> Result<TruthGrid, FormatError> {
-    let mut lines = text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).enumerate();
+    // A final line break ends the last line; it does not start an empty one, so a file cut
+    // off after a header line reads as "unexpected end of input".
+    let body = text.strip_suffix('\n').unwrap_or(text);
+    let mut lines = body.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).enumerate();
     let mut next = |expected: &str| -> Result<(usize, &str), FormatError> {
         match lines.next() {
             Some((i, l)) => Ok((i + 1, l)),
@@ -136,7 +139,8 @@ mod tests {
     fn errors_name_the_line() {
         let cases = [
             ("", "line 1"),
-            ("type octile\n", "line 2"),
+            ("type octile\n", "line 2: unexpected end of input"),
+            ("type octile\nheight 3\n", "line 3: unexpected end of input"),
             ("type hex\nheight 2\nwidth 3\nmap\n", "line 1"),
             ("type octile\nheight x\nwidth 3\nmap\n", "line 2"),
             ("type octile\nheight 2\nwidth 3\nmap\n...\n", "line 6"),
