@@ -189,7 +189,8 @@ pub fn solve_comm_points_brute_force(
 /// under `model`): up to `max_cells` cells sampled evenly along the segment, both ends always
 /// included, each kept only if it is in communication with every cell kept before it, so
 /// every pair of the result is in communication. Ordered from `a` to `b`. Canonical in the
-/// pair: `corridor_cells(b, a, …)` is the same set reversed.
+/// pair: `corridor_cells(b, a, …)` is the same set reversed. Empty when `a` and `b`
+/// themselves are not in communication (there is then no corridor between them).
 ///
 /// # Complexity
 /// `O(max_cells² · |a − b|)` line-of-sight walks.
@@ -203,6 +204,9 @@ pub fn corridor_cells(
 ) -> Vec<Cell> {
     // Work in canonical order so both robots of a pair get the same set.
     let (p, q, flipped) = if a <= b { (a, b, false) } else { (b, a, true) };
+    if p != q && !model.in_comms(p, q, resolution_m, blocked) {
+        return Vec::new();
+    }
     let mut kept = vec![p];
     if p != q {
         kept.push(q);

@@ -165,6 +165,14 @@ impl PlanningGraph {
     /// # Complexity
     /// `O(r²)` blocks for the ring radius `r` at which the first vertex is found.
     pub fn nearest_vertex(&self, p: [f64; 2]) -> Option<u32> {
+        self.nearest_vertex_where(p, |_| true)
+    }
+
+    /// The nearest vertex to `p` among those `accept` admits (Euclidean; ties: lowest id).
+    ///
+    /// # Complexity
+    /// As [`Self::nearest_vertex`], over the rings it has to search.
+    pub fn nearest_vertex_where(&self, p: [f64; 2], accept: impl Fn(u32) -> bool) -> Option<u32> {
         if self.vertex_count() == 0 {
             return None;
         }
@@ -194,7 +202,7 @@ impl PlanningGraph {
                         continue;
                     }
                     let v = self.block_vertex[(y as u32 * self.blocks_w + x as u32) as usize];
-                    if v == NO_VERTEX {
+                    if v == NO_VERTEX || !accept(v) {
                         continue;
                     }
                     let c = self.cell(v);
@@ -206,6 +214,33 @@ impl PlanningGraph {
             }
         }
         best.map(|(_, v)| v)
+    }
+
+    /// Connected-component label of every vertex of `G_move` (labels are the lowest vertex id
+    /// of each component).
+    ///
+    /// # Complexity
+    /// `O(V + E)`.
+    pub fn component_labels(&self) -> Vec<u32> {
+        let n = self.vertex_count();
+        let mut label = vec![u32::MAX; n];
+        let mut stack = Vec::new();
+        for s in 0..n {
+            if label[s] != u32::MAX {
+                continue;
+            }
+            label[s] = s as u32;
+            stack.push(s);
+            while let Some(u) = stack.pop() {
+                for v in self.g_move.neighbors(NodeIndex::new(u)) {
+                    if label[v.index()] == u32::MAX {
+                        label[v.index()] = s as u32;
+                        stack.push(v.index());
+                    }
+                }
+            }
+        }
+        label
     }
 
     /// Shortest `G_move` distances (cells) from `source` to every vertex, written to `dist`
@@ -338,6 +373,8 @@ mod tests {
         assert_eq!(g.vertex_at(Cell::new(7, 2)), Some(1));
         assert_eq!(g.vertex_at(Cell::new(7, 3)), None);
         assert_eq!(g.nearest_vertex([8.0, 3.0]), Some(1));
+        assert_eq!(g.nearest_vertex_where([8.0, 3.0], |v| v != 1), Some(5));
+        assert!(g.component_labels().iter().all(|&l| l == 0));
         let mut d = Vec::new();
         g.move_distances(0, &mut d, &mut GraphScratch::default());
         assert_eq!(d[3], 15.0);

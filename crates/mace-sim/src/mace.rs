@@ -10,7 +10,8 @@
 //!   waiting time, longer for a mandatory rendezvous), and the next is `t + Δc`;
 //! - once `missed ≥ missed_limit + offset_ij` the window is **mandatory**: both go to `C_ij`
 //!   whatever the cost and wait longer. `offset_ij` is the pair's index, so no robot owes two
-//!   mandatory meetings at the same miss count.
+//!   mandatory meetings at the same miss count. After [`FORCED_ATTEMPTS`] failed mandatory
+//!   meetings the pair drops its corridor until it next meets.
 //!
 //! When a robot needs a target and a window is within `δ`, it takes the teammate it has been
 //! out of contact with longest and solves the budgeted orienteering problem from its position
@@ -44,6 +45,10 @@ pub fn is_forced(r: &Robot, j: usize, cfg: &SimConfig) -> bool {
 fn grace(r: &Robot, j: usize, cfg: &SimConfig) -> u64 {
     if is_forced(r, j, cfg) { cfg.windows.forced_wait_steps } else { cfg.windows.wait_steps }
 }
+
+/// Mandatory rendezvous that may fail in a row before a pair gives its corridor up until it
+/// next meets (a corridor one robot cannot reach would otherwise hold both forever).
+pub const FORCED_ATTEMPTS: u32 = 3;
 
 /// Drops a target or wait that served the window with `j`.
 fn release(r: &mut Robot, j: usize) {
@@ -123,33 +128,46 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
         .collect();
     let centroids = cluster_across_team(&regions, &anchors, &fallback);
     let graph = PlanningGraph::build(&geom, free, trial.p.spacing_cells);
+    let labels = graph.component_labels();
     let mut results = Vec::new();
     for (ia, &a) in group.iter().enumerate() {
         for &b in &group[ia + 1..] {
-            let points =
-                match (graph.nearest_vertex(centroids[a]), graph.nearest_vertex(centroids[b])) {
-                    (Some(va), Some(vb)) => solve_comm_points(
-                        &graph,
-                        &cfg.comm,
-                        &blocked,
-                        va,
-                        vb,
-                        &mut trial.ws.corridor,
-                    )
-                    .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
-                    _ => None,
-                };
-            // Without a communication edge between the two areas, the pair meets where it is
-            // now (it is in contact here).
-            let (ca, cb) = points.unwrap_or((trial.robots[a].pos, trial.robots[b].pos));
-            let corridor = corridor_cells(
-                ca,
-                cb,
-                &cfg.comm,
-                geom.resolution_m(),
-                &blocked,
-                cfg.windows.corridor_max_cells,
-            );
+            // Snap both centroids into the part of G_move the pair can reach (the component
+            // nearest robot `a`, which stands in the same subteam as `b`).
+            let pos_a = trial.robots[a].pos;
+            let home = graph
+                .nearest_vertex([f64::from(pos_a.x), f64::from(pos_a.y)])
+                .map(|v| labels[v as usize]);
+            let snap =
+                |c: [f64; 2]| graph.nearest_vertex_where(c, |v| Some(labels[v as usize]) == home);
+            let points = match (snap(centroids[a]), snap(centroids[b])) {
+                (Some(va), Some(vb)) => {
+                    solve_comm_points(&graph, &cfg.comm, &blocked, va, vb, &mut trial.ws.corridor)
+                        .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j)))
+                }
+                _ => None,
+            };
+            let corridor = match points {
+                Some((ca, cb)) => corridor_cells(
+                    ca,
+                    cb,
+                    &cfg.comm,
+                    geom.resolution_m(),
+                    &blocked,
+                    cfg.windows.corridor_max_cells,
+                ),
+                // No communication edge between the two areas: a directly linked pair meets
+                // where it stands now; a pair linked only through relays keeps its corridor.
+                None if trial.links.linked(a, b) => corridor_cells(
+                    pos_a,
+                    trial.robots[b].pos,
+                    &cfg.comm,
+                    geom.resolution_m(),
+                    &blocked,
+                    cfg.windows.corridor_max_cells,
+                ),
+                None => trial.robots[a].windows[b].corridor.clone(),
+            };
             results.push((a, b, corridor));
         }
     }
@@ -191,6 +209,9 @@ pub(crate) fn close_windows(trial: &mut Trial<'_>) {
             w.pursued = false;
             w.reached = false;
             let missed = w.missed;
+            if missed >= cfg.windows.missed_limit + pair_index(i, j, n) as u32 + FORCED_ATTEMPTS {
+                w.corridor.clear();
+            }
             release(r, j);
             if i < j {
                 trial.comm.windows_scheduled += 1;

@@ -1,8 +1,8 @@
 //! The Rendezvous baseline (paper Sec. V-B, SPEC §7): the whole team meets at a point fixed
 //! at every meeting — the centre of mass of all frontier representatives known then, snapped
 //! to the nearest reachable known-free cell — at a time `Δc + buffer` later, where `buffer`
-//! is the longest path from the point to a region assigned at the meeting or to a robot (the
-//! travel to and from where the robots will be exploring). Each robot explores with default exploration
+//! is twice the longest path from the point to a region assigned at the meeting or to a robot
+//! (the round trip to where the robots will be exploring). Each robot explores with default exploration
 //! and leaves for the point just in time: when `t + d(pos, point) / speed` reaches the
 //! meeting time, with `d` re-evaluated as it moves. Robots wait at the point until the whole
 //! team is in communication (the meeting) or `meeting_timeout_steps` after the meeting time;
@@ -59,8 +59,8 @@ pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
             .map_or(lpos, |(_, i)| geom.cell(i))
     };
     // Buffer: the travel the schedule must leave room for, so the team still gets about
-    // `Δc` steps of exploration — the longest path from the point to an assigned region
-    // (coming back from where the robots will explore) or to a robot (getting there).
+    // `Δc` steps of exploration — the round trip from the point to the farthest assigned
+    // region (out to explore there and back) or robot.
     ws.aux_field.compute(free, &[point], None);
     let plans = &trial.robots[leader].plans;
     let buffer_cells = group
@@ -70,7 +70,7 @@ pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
         .map(|q| ws.aux_field.cells_at(q))
         .filter(|d| d.is_finite())
         .fold(0.0f64, f64::max);
-    let buffer_steps = trial.p.steps_for(buffer_cells).ceil() as u64;
+    let buffer_steps = trial.p.steps_for(2.0 * buffer_cells).ceil() as u64;
     let at = t + cfg.windows.interval_steps + buffer_steps;
     for &k in group {
         let r = &mut trial.robots[k];
