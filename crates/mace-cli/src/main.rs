@@ -6,8 +6,6 @@
 mod commands;
 mod error;
 mod mapload;
-// Not wired into `mace run` yet (the simulation's observer will drive it), hence the allow.
-#[allow(dead_code, unused_imports)]
 mod mcap_log;
 mod plots;
 mod render;

@@ -11,9 +11,6 @@
 //!   and for `n` not divisible by 4 it rounds up (n = 5 → 2 trials, n = 20 → 5).
 //! - Sorting uses `f64::total_cmp`, so results never depend on input order.
 
-// Not yet called from `mace run`; the lead wires it in. Remove once used.
-#![allow(dead_code)]
-
 use std::fmt::Write as _;
 
 /// Finish-step statistics of one strategy on one map.
@@ -43,9 +40,11 @@ pub struct FinishStats {
 
 impl FinishStats {
     /// Statistics of `steps`, every trial counted as finished. `None` for an empty slice.
+    /// Only tests build statistics without finished flags; runs use [`Self::from_trials`].
     ///
     /// # Complexity
     /// `O(n log n)` for the sort.
+    #[cfg(test)]
     pub fn from_steps(steps: &[f64]) -> Option<FinishStats> {
         let mut stats = Self::compute(steps)?;
         stats.n_finished = steps.len();

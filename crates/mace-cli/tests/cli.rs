@@ -219,3 +219,494 @@ fn scen_on_shared_benchmark_matches() {
     assert!(stdout.contains("333 of 333 scenarios match"), "{stdout}");
     assert_eq!(stdout.lines().count(), 1, "no mismatch lines: {stdout}");
 }
+
+// ---------------------------------------------------------------------------------------
+// `mace run` and `mace merge`: every output file, kill and resume, shards and merge, thread
+// counts, bad input. A 40 x 30 room map and a small config keep each run near a second in
+// a debug build.
+// ---------------------------------------------------------------------------------------
+
+/// Four rooms joined by doors, 40 x 30 cells.
+fn room_map() -> String {
+    let (w, h) = (40, 30);
+    let mut text = String::new();
+    for y in 0..h {
+        for x in 0..w {
+            let wall = x == 0
+                || x == w - 1
+                || y == 0
+                || y == h - 1
+                || (x == 20 && !(13..=16).contains(&y))
+                || (y == 15 && x < 20 && !(8..=11).contains(&x))
+                || (y == 10 && x > 20 && !(30..=33).contains(&x));
+            text.push(if wall { '#' } else { '.' });
+        }
+        text.push('\n');
+    }
+    text
+}
+
+/// Short sensing and communication ranges and short windows, so trials take a few dozen to
+/// a few hundred steps and every strategy schedules something.
+const SMALL_CONFIG: &str = "team_size: 3\nlidar_range_m: 8.0\ngain_range_m: 6.0\n\
+    comm:\n  model: line_of_sight\n  range_m: 10.0\nmax_steps: 3000\n\
+    windows:\n  interval_steps: 40\n  lookahead_steps: 15\n  slack_steps: 5\n  wait_steps: 5\n\
+    \x20 forced_wait_steps: 20\n  meeting_timeout_steps: 20\n  graph_spacing_m: 3.0\n\
+    exploration:\n  region_radius_m: 8.0\n  region_done_radius_m: 6.0\n  map_change_cells: 40\n";
+
+/// A temp dir holding `room.txt` and `small.yaml`.
+fn run_fixture(tag: &str) -> (TempDir, PathBuf, PathBuf) {
+    let dir = TempDir::new(tag);
+    let map = dir.file("room.txt", room_map());
+    let cfg = dir.file("small.yaml", SMALL_CONFIG);
+    (dir, map, cfg)
+}
+
+/// `mace run --map MAP --config CFG --out OUT` plus `extra`, asserting success.
+fn mace_run(map: &Path, cfg: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args =
+        vec!["run", "--map", path_str(map), "--config", path_str(cfg), "--out", path_str(out)];
+    args.extend_from_slice(extra);
+    let output = mace(&args);
+    assert_eq!(output.status.code(), Some(0), "mace {args:?}: {}", text(&output.stderr));
+    output
+}
+
+const SUMMARY_COLUMNS: [&str; 22] = [
+    "map",
+    "strategy",
+    "seed",
+    "start_x",
+    "start_y",
+    "finished",
+    "steps",
+    "shared_coverage",
+    "global_coverage",
+    "team_size",
+    "distance_m",
+    "link_ups",
+    "exchanges",
+    "region_updates",
+    "windows_scheduled",
+    "windows_attended",
+    "windows_successful",
+    "windows_missed",
+    "forced_rendezvous",
+    "meetings",
+    "planner_s",
+    "wall_s",
+];
+
+/// A CSV file as its header and rows of fields.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut reader =
+        csv::Reader::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let header = reader.headers().expect("a header").iter().map(String::from).collect();
+    let rows = reader
+        .records()
+        .map(|r| r.expect("a CSV row").iter().map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// The reproducible content of a run directory: summary.csv without the wall-clock columns,
+/// and progress.csv and aggregate.csv whole.
+fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String) {
+    let (header, rows) = read_csv(&dir.join("summary.csv"));
+    let wall: Vec<usize> = header
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| *h == "planner_s" || *h == "wall_s")
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(wall.len(), 2, "{header:?}");
+    let mut kept = vec![header];
+    kept.extend(rows);
+    let kept = kept
+        .into_iter()
+        .map(|r| {
+            r.into_iter().enumerate().filter(|(i, _)| !wall.contains(i)).map(|(_, f)| f).collect()
+        })
+        .collect();
+    let read =
+        |name: &str| fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    (kept, read("progress.csv"), read("aggregate.csv"))
+}
+
+/// `<repo root>/../shared/foxglove-schemas`, or `None` after printing why.
+fn shared_schemas() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/foxglove-schemas");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    if std::env::var("MACE_REQUIRE_SHARED").as_deref() == Ok("1") {
+        panic!("MACE_REQUIRE_SHARED=1 but {} is not a directory", dir.display());
+    }
+    println!("skipped official schema checks: {} is absent", dir.display());
+    None
+}
+
+/// Reads an MCAP log with every CRC checked and validates each message against its embedded
+/// schema and, for Foxglove types, against Foxglove's published schema when available.
+/// Returns the number of messages per topic.
+fn check_mcap(path: &Path, schemas: Option<&Path>) -> std::collections::BTreeMap<String, usize> {
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    use std::io::Read as _;
+    let bytes = fs::read(path).unwrap();
+    let shown = path.display();
+    // Every record, with chunk, data-section and summary CRCs checked.
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_validate_chunk_crcs(true)
+            .with_validate_data_section_crc(true)
+            .with_validate_summary_section_crc(true),
+    );
+    let mut cursor = std::io::Cursor::new(&bytes);
+    while let Some(event) = reader.next_event() {
+        match event.unwrap_or_else(|e| panic!("{shown}: {e}")) {
+            LinearReadEvent::ReadRequest(n) => {
+                let read = cursor.read(reader.insert(n)).unwrap();
+                reader.notify_read(read);
+            }
+            LinearReadEvent::Record { .. } => {}
+        }
+    }
+    let mut validators: std::collections::BTreeMap<(String, bool), jsonschema::Validator> =
+        Default::default();
+    let mut counts = std::collections::BTreeMap::new();
+    let stream = mcap::MessageStream::new_with_options(
+        &bytes,
+        mcap::read::Options::ValidateChunkCrcs.into(),
+    )
+    .unwrap();
+    for m in stream {
+        let m = m.unwrap_or_else(|e| panic!("{shown}: {e}"));
+        let schema = m.channel.schema.as_ref().expect("a schema");
+        let json: serde_json::Value = serde_json::from_slice(&m.data).expect("JSON");
+        let mut check = |official: bool| {
+            let key = (schema.name.clone(), official);
+            let validator = validators.entry(key).or_insert_with(|| {
+                let text = if official {
+                    let file = schema.name.strip_prefix("foxglove.").expect("a Foxglove type");
+                    fs::read_to_string(schemas.unwrap().join(format!("{file}.json"))).unwrap()
+                } else {
+                    String::from_utf8(schema.data.to_vec()).unwrap()
+                };
+                let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+                jsonschema::validator_for(&value).expect("a valid JSON Schema")
+            });
+            if let Err(e) = validator.validate(&json) {
+                panic!(
+                    "{shown}: {} against {} (official {official}): {e}",
+                    m.channel.topic, schema.name
+                );
+            }
+        };
+        check(false);
+        if schemas.is_some() && schema.name.starts_with("foxglove.") {
+            check(true);
+        }
+        *counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
+    }
+    counts
+}
+
+#[test]
+fn run_writes_every_output() {
+    let (dir, map, cfg) = run_fixture("run-all");
+    let out = dir.0.join("out");
+    let output = mace_run(&map, &cfg, &out, &["--seeds", "2", "--threads", "2"]);
+    let stdout = text(&output.stdout);
+    assert!(stdout.contains("mean vs Opportunistic"), "{stdout}");
+    assert_eq!(text(&output.stderr).lines().count(), 6, "one progress line per trial");
+
+    let (header, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(header, SUMMARY_COLUMNS);
+    let order: Vec<(String, String)> = rows.iter().map(|r| (r[2].clone(), r[1].clone())).collect();
+    let want: Vec<(String, String)> = ["0", "1"]
+        .iter()
+        .flat_map(|s| {
+            ["mace", "rendezvous", "opportunistic"].map(|st| (s.to_string(), st.to_string()))
+        })
+        .collect();
+    assert_eq!(order, want, "canonical order: seed, then strategy");
+    for r in &rows {
+        assert_eq!(r[0], "room");
+        assert_eq!(r[5], "true", "{r:?}");
+        assert_eq!(r[9], "3");
+        assert_eq!(r[10].split(';').count(), 3, "one distance per robot");
+        let shared: f64 = r[7].parse().unwrap();
+        assert!(shared >= 0.99, "{r:?}");
+    }
+    // The same seed starts every strategy in the same cell.
+    assert_eq!((&rows[0][3], &rows[0][4]), (&rows[2][3], &rows[2][4]));
+
+    let (header, progress) = read_csv(&out.join("progress.csv"));
+    assert_eq!(header, ["map", "strategy", "seed", "step", "global_coverage", "shared_coverage"]);
+    for r in &rows {
+        let steps: Vec<u64> = progress
+            .iter()
+            .filter(|p| p[1] == r[1] && p[2] == r[2])
+            .map(|p| p[3].parse().unwrap())
+            .collect();
+        let last: u64 = r[6].parse().unwrap();
+        let want: Vec<u64> = (1..=last).filter(|s| s.is_multiple_of(10) || *s == last).collect();
+        assert_eq!(steps, want, "{r:?}");
+    }
+
+    let (header, agg) = read_csv(&out.join("aggregate.csv"));
+    assert_eq!(header[..5], ["map", "strategy", "trials", "finished", "mean_steps"]);
+    assert_eq!(agg.len(), 3);
+    let opp = agg.iter().find(|a| a[1] == "opportunistic").unwrap();
+    assert_eq!(opp.last().unwrap(), "0");
+    assert!(agg.iter().all(|a| a[2] == "2"));
+
+    for stem in ["finish_steps_room", "coverage_room"] {
+        let img = image::open(out.join("plots").join(format!("{stem}.png"))).expect("a PNG");
+        assert!(img.width() > 400 && img.height() > 300);
+        let svg = fs::read_to_string(out.join("plots").join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg"), "{stem}.svg");
+    }
+
+    let manifest: serde_yaml::Value =
+        serde_yaml::from_str(&fs::read_to_string(out.join("run.yaml")).unwrap()).unwrap();
+    assert_eq!(manifest["seeds"], 2);
+    assert_eq!(manifest["maps"][0]["name"], "room");
+    assert_eq!(manifest["maps"][0]["config"]["team_size"], 3);
+    assert_eq!(manifest["maps"][0]["config"]["windows"]["interval_steps"], 40);
+    assert!(manifest["command"].as_str().unwrap().starts_with("mace run --map "));
+
+    let schemas = shared_schemas();
+    let mut logs: Vec<PathBuf> =
+        fs::read_dir(out.join("trials")).unwrap().map(|e| e.unwrap().path()).collect();
+    logs.sort();
+    assert_eq!(logs.len(), 6, "{logs:?}");
+    for (log, r) in
+        logs.iter().zip(["mace", "opportunistic", "rendezvous"].iter().flat_map(|s| [s, s]))
+    {
+        assert_eq!(log.extension().unwrap(), "mcap", "no .part file left: {}", log.display());
+        assert!(log.file_name().unwrap().to_str().unwrap().starts_with(r));
+        let counts = check_mcap(log, schemas.as_deref());
+        for topic in [
+            "/map/truth",
+            "/robot_0/belief",
+            "/robot_2/belief",
+            "/scene",
+            "/tf",
+            "/events",
+            "/metrics",
+        ] {
+            assert!(counts.get(topic).is_some_and(|&n| n > 0), "{}: no {topic}", log.display());
+        }
+        assert_eq!(counts["/map/truth"], 1);
+        assert_eq!(counts["/scene"], counts["/metrics"]);
+    }
+    // Metrics at step 0 and after every step.
+    let seed0_mace = rows.iter().find(|r| r[1] == "mace" && r[2] == "0").unwrap();
+    let steps: usize = seed0_mace[6].parse().unwrap();
+    assert_eq!(check_mcap(&out.join("trials/mace-seed0.mcap"), None)["/metrics"], steps + 1);
+
+    let summary_out = dir.0.join("summary-log");
+    mace_run(&map, &cfg, &summary_out, &["--seeds", "1", "--strategy", "mace", "--log", "summary"]);
+    let counts = check_mcap(&summary_out.join("trials/mace-seed0.mcap"), schemas.as_deref());
+    assert!(counts.keys().all(|t| !t.contains("belief") && t != "/map/truth"), "{counts:?}");
+    assert!(counts["/scene"] > 0 && counts["/events"] > 0 && counts["/metrics"] > 0);
+
+    let none_out = dir.0.join("no-log");
+    mace_run(&map, &cfg, &none_out, &["--seeds", "1", "--log", "none"]);
+    assert!(!none_out.join("trials").exists());
+    assert_eq!(read_csv(&none_out.join("summary.csv")).1.len(), 3);
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_results() {
+    let (dir, map, cfg) = run_fixture("resume");
+    let killed = dir.0.join("killed");
+    let common = ["--seeds", "6", "--threads", "1", "--log", "summary"];
+    let mut args = vec!["run", "--map", path_str(&map), "--config", path_str(&cfg)];
+    args.extend_from_slice(&common);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mace"))
+        .args(&args)
+        .args(["--out", path_str(&killed)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("start mace");
+    let summary = killed.join("summary.csv");
+    let started = std::time::Instant::now();
+    loop {
+        let rows = fs::read_to_string(&summary).map_or(0, |t| t.lines().count().saturating_sub(1));
+        if rows >= 1 {
+            break;
+        }
+        assert!(child.try_wait().unwrap().is_none(), "mace ended before any trial was recorded");
+        assert!(started.elapsed().as_secs() < 60, "no trial finished in a minute");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the run ended before it was killed; make it longer");
+    // Complete rows only: the kill may cut the last one (resume ignores it).
+    let written = fs::read_to_string(&summary).unwrap();
+    let before = written.matches('\n').count() - 1;
+    assert!((1..18).contains(&before), "{before} trials recorded at the kill");
+
+    let mut resume = args.clone();
+    resume.extend(["--out", path_str(&killed), "--resume"]);
+    let out = mace(&resume);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stderr = text(&out.stderr);
+    assert!(stderr.contains(&format!("{before} of 18 trials done")), "{stderr}");
+
+    let whole = dir.0.join("whole");
+    mace_run(&map, &cfg, &whole, &common);
+    assert_eq!(reproducible_csvs(&killed), reproducible_csvs(&whole));
+    let logs = |d: &Path| {
+        let mut names: Vec<String> = fs::read_dir(d.join("trials"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(logs(&killed), logs(&whole), "every log complete, none left as .part");
+    for name in logs(&killed) {
+        check_mcap(&killed.join("trials").join(name), None);
+    }
+
+    // Resuming a complete run changes nothing and runs nothing.
+    let again = mace(&["run", "--out", path_str(&killed), "--resume"]);
+    assert_eq!(again.status.code(), Some(0), "{}", text(&again.stderr));
+    assert!(text(&again.stderr).contains("18 of 18 trials done, 0 to run"));
+    assert_eq!(reproducible_csvs(&killed), reproducible_csvs(&whole));
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_run() {
+    let (dir, map, cfg) = run_fixture("shards");
+    let common = ["--seeds", "3", "--log", "none"];
+    let whole = dir.0.join("whole");
+    mace_run(&map, &cfg, &whole, &common);
+    let shards: Vec<PathBuf> = (1..=2).map(|k| dir.0.join(format!("shard{k}"))).collect();
+    for (k, shard) in shards.iter().enumerate() {
+        let spec = format!("{}/2", k + 1);
+        let mut extra = common.to_vec();
+        extra.extend(["--shard", &spec]);
+        mace_run(&map, &cfg, shard, &extra);
+    }
+    assert_eq!(read_csv(&shards[0].join("summary.csv")).1.len(), 5);
+    assert_eq!(read_csv(&shards[1].join("summary.csv")).1.len(), 4);
+
+    let merged = dir.0.join("merged");
+    // Given in reverse order: the result is canonical anyway.
+    let out =
+        mace(&["merge", path_str(&shards[1]), path_str(&shards[0]), "--out", path_str(&merged)]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(reproducible_csvs(&merged), reproducible_csvs(&whole));
+    for stem in ["finish_steps_room", "coverage_room"] {
+        let a = image::open(merged.join("plots").join(format!("{stem}.png"))).unwrap();
+        let b = image::open(whole.join("plots").join(format!("{stem}.png"))).unwrap();
+        assert!(a == b, "{stem}.png differs");
+    }
+    let manifest: serde_yaml::Value =
+        serde_yaml::from_str(&fs::read_to_string(merged.join("run.yaml")).unwrap()).unwrap();
+    assert_eq!(manifest["trials"], 9);
+    assert_eq!(manifest["merged_from"].as_sequence().unwrap().len(), 2);
+
+    // A missing shard, a repeated shard and a shard of another run are refused.
+    let out = mace(&["merge", path_str(&shards[0]), "--out", path_str(&dir.0.join("m1"))]);
+    assert_bad_input(&out, &["leave 4 trials", "missing shards: 2/2"]);
+    let out = mace(&[
+        "merge",
+        path_str(&shards[0]),
+        path_str(&shards[0]),
+        "--out",
+        path_str(&dir.0.join("m2")),
+    ]);
+    assert_bad_input(&out, &["is in both"]);
+    let other = dir.0.join("other");
+    mace_run(&map, &cfg, &other, &["--seeds", "4", "--log", "none", "--shard", "2/2"]);
+    let out = mace(&[
+        "merge",
+        path_str(&shards[0]),
+        path_str(&other),
+        "--out",
+        path_str(&dir.0.join("m3")),
+    ]);
+    assert_bad_input(&out, &["not a shard of the same run", "seeds 0..3 vs 0..4"]);
+    assert!(!dir.0.join("m1").exists() && !dir.0.join("m2").exists() && !dir.0.join("m3").exists());
+}
+
+#[test]
+fn thread_count_does_not_change_results() {
+    let (dir, map, cfg) = run_fixture("threads");
+    let one = dir.0.join("one");
+    let two = dir.0.join("two");
+    mace_run(&map, &cfg, &one, &["--seeds", "3", "--log", "none", "--threads", "1"]);
+    mace_run(&map, &cfg, &two, &["--seeds", "3", "--log", "none", "--threads", "2"]);
+    assert_eq!(reproducible_csvs(&one), reproducible_csvs(&two));
+}
+
+#[test]
+fn run_bad_input_is_one_line_and_overwrites_nothing() {
+    let (dir, map, cfg) = run_fixture("run-bad");
+    let fresh = dir.0.join("never");
+    let m = path_str(&map);
+    let c = path_str(&cfg);
+    let f = path_str(&fresh);
+    let out = mace(&["run", "--map", "atlantis", "--out", f]);
+    assert_bad_input(&out, &["unknown map `atlantis`", "shipped: maze"]);
+    let out = mace(&["run", "--map", "no/such/room.map", "--out", f]);
+    assert_bad_input(&out, &["no/such/room.map: cannot read"]);
+    let typo = dir.file("typo.yaml", "team_size: 3\nlidar_rnage_m: 5\n");
+    let out = mace(&["run", "--map", m, "--config", path_str(&typo), "--out", f]);
+    assert_bad_input(&out, &[path_str(&typo), "line 2", "lidar_rnage_m"]);
+    let range = dir.file("range.yaml", "windows:\n  interval_steps: 10\n  lookahead_steps: 20\n");
+    let out = mace(&["run", "--map", m, "--config", path_str(&range), "--out", f]);
+    assert_bad_input(&out, &[path_str(&range), "windows.lookahead_steps"]);
+    for shard in ["0/3", "4/3", "x"] {
+        let out = mace(&["run", "--map", m, "--config", c, "--shard", shard, "--out", f]);
+        assert_bad_input(&out, &[&format!("--shard `{shard}`"), "K/N"]);
+    }
+    let out = mace(&["run", "--map", m, "--strategy", "mace,greedy", "--out", f]);
+    assert_bad_input(&out, &["--strategy", "greedy"]);
+    let out = mace(&["run", "--map", m, "--seeds", "0", "--out", f]);
+    assert_bad_input(&out, &["--seeds must be at least 1"]);
+    assert!(!fresh.exists(), "nothing is created for bad input");
+
+    // An --out that holds a run, or anything else, is left alone.
+    let taken = dir.0.join("taken");
+    mace_run(&map, &cfg, &taken, &["--seeds", "1", "--log", "none"]);
+    let snapshot = |d: &Path| {
+        let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.is_file())
+            .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), fs::read(&p).unwrap()))
+            .collect();
+        files.sort();
+        files
+    };
+    let before = snapshot(&taken);
+    let out = mace(&["run", "--map", m, "--config", c, "--seeds", "1", "--out", path_str(&taken)]);
+    assert_bad_input(&out, &["already holds a run", "--resume"]);
+    let out = mace(&["run", "--seeds", "2", "--out", path_str(&taken), "--resume"]);
+    assert_bad_input(&out, &["--seeds 2 does not match", "--seeds 1"]);
+    let out = mace(&["run", "--map", m, "--log", "full", "--out", path_str(&taken), "--resume"]);
+    assert_bad_input(&out, &["--log full does not match"]);
+    let other_cfg = dir.file("other.yaml", SMALL_CONFIG.replace("team_size: 3", "team_size: 2"));
+    let out =
+        mace(&["run", "--config", path_str(&other_cfg), "--out", path_str(&taken), "--resume"]);
+    assert_bad_input(&out, &["config of map `room`", "does not match"]);
+    assert!(snapshot(&taken) == before, "a refused command changed the run directory");
+
+    let cluttered = dir.0.join("cluttered");
+    fs::create_dir_all(&cluttered).unwrap();
+    fs::write(cluttered.join("notes.txt"), "keep me").unwrap();
+    let out = mace(&["run", "--map", m, "--config", c, "--out", path_str(&cluttered)]);
+    assert_bad_input(&out, &["is not empty"]);
+    let out = mace(&["run", "--out", path_str(&cluttered), "--resume"]);
+    assert_bad_input(&out, &["not a mace run directory"]);
+    assert_eq!(fs::read_to_string(cluttered.join("notes.txt")).unwrap(), "keep me");
+    assert_eq!(fs::read_dir(&cluttered).unwrap().count(), 1);
+}

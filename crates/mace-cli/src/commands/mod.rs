@@ -4,6 +4,8 @@
 
 pub mod map;
 pub mod maps;
+pub mod merge;
+pub mod run;
 pub mod scen;
 pub mod vop;
 
@@ -21,6 +23,10 @@ pub enum Command {
     Scen(scen::Args),
     /// Solve budgeted vehicle-orienteering instances (the MACE detour planner on its own).
     Vop(vop::VopArgs),
+    /// Run exploration trials: maps x strategies x seeds, with CSVs, plots and MCAP logs.
+    Run(run::Args),
+    /// Combine the shard directories of a `mace run --shard K/N` sweep.
+    Merge(merge::Args),
 }
 
 /// Runs `command`, writing its report to `out`.
@@ -37,5 +43,7 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
             vop::run_to(args, out).map_err(|e| crate::error::bad_input(format!("{e:#}")))?;
             Ok(ExitCode::SUCCESS)
         }
+        Command::Run(args) => run::run(args, out),
+        Command::Merge(args) => merge::run(args, out),
     }
 }

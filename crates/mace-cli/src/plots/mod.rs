@@ -12,14 +12,15 @@
 //!
 //! Text uses the embedded font of [`fonts`], so PNGs need no system fonts.
 
-// Not yet called from `mace run`; the lead wires it in. Remove once used.
-#![allow(dead_code, unused_imports)]
-
+// Figs. 5 and 6 belong to the connectivity analysis (SPEC §9), whose command is not wired
+// yet; `mace run` draws only Figs. 3 and 4. Remove the allow when that command uses them.
+#[allow(dead_code)]
 mod cfb;
 mod coverage;
 mod finish;
 pub mod fonts;
 
+#[allow(unused_imports)]
 pub use cfb::{
     CFB_MAP_STEM, CFB_SCATTER_STEM, CfbEdge, CfbMapInput, CfbScatterInput, CfbScatterPoint,
     write_cfb_map_plot, write_cfb_scatter_plot,

@@ -1,0 +1,557 @@
+//! `mace run`: the tool's main job. Runs maps × strategies × seeds in parallel and writes a
+//! run directory:
+//!
+//! | file                               | what                                                  |
+//! |------------------------------------|-------------------------------------------------------|
+//! | `run.yaml`                         | the resolved parameters and the command (`manifest`)  |
+//! | `summary.csv`                      | one row per trial, appended as each trial ends        |
+//! | `progress.csv`                     | coverage every 10 steps and at the end, per trial     |
+//! | `aggregate.csv`                    | finish-step statistics per map and strategy           |
+//! | `plots/{finish_steps,coverage}_<map>.{png,svg}` | the paper's Figs. 3 and 4 per map        |
+//! | `trials/[<map>/]<strategy>-seed<k>.mcap` | one Foxglove log per trial (`--log`)            |
+//!
+//! At the end the CSVs are rewritten in canonical trial order (map, seed, strategy), so the
+//! files do not depend on completion order or thread count. `--resume` completes an
+//! interrupted directory (`resume.rs`); `--shard K/N` runs every N-th trial, and
+//! `mace merge` (`merge.rs`) combines shard directories into what one run would have written.
+//! The simulation itself is `mace_sim`; this module only orchestrates and writes files.
+
+mod configs;
+pub mod csv_out;
+pub mod manifest;
+pub mod merge;
+mod observer;
+mod report;
+mod resume;
+
+use crate::error::{BadInputExt as _, bad_input};
+use crate::mapload;
+use anyhow::Context as _;
+use csv_out::{Appender, TrialKey, TrialRecord, TrialRow, progress_samples};
+use indicatif::{ProgressBar, ProgressStyle};
+use mace_core::TruthGrid;
+use mace_sim::{Strategy, Trial, TrialSpec, trial_specs};
+use manifest::{FORMAT_VERSION, LogDetail, MANIFEST_FILE, Manifest, MapEntry, Shard};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::io::{IsTerminal as _, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Seeds per map and strategy when `--seeds` is not given.
+pub const DEFAULT_SEEDS: u64 = 20;
+
+/// Arguments of `mace run`. With `--resume`, every parameter left out is taken from the
+/// directory's `run.yaml`, and every one given must match it.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Maps, comma-separated: shipped names (`mace maps`) or files (.map, .yaml, .txt).
+    #[arg(long, value_delimiter = ',', value_name = "NAME|PATH")]
+    pub map: Vec<String>,
+    /// Seeds per map and strategy: `seed_base .. seed_base + N` [default: 20].
+    #[arg(long, value_name = "N")]
+    pub seeds: Option<u64>,
+    /// Strategies, comma-separated (mace, rendezvous, opportunistic) or `all` [default: all].
+    #[arg(long, value_name = "LIST")]
+    pub strategy: Option<String>,
+    /// Config for every map (YAML, see docs/config.md) [default: the shipped map's own
+    /// config, or the defaults scaled to the map's size].
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Output directory [default: runs/<map>[+<map>…]-<YYYYmmdd-HHMMSS> (UTC)].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: all cores]. Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// First seed [default: 0].
+    #[arg(long, value_name = "S")]
+    pub seed_base: Option<u64>,
+    /// MCAP trial logs: none, summary (poses, links, events, metrics) or full [default: full].
+    #[arg(long, value_enum, value_name = "DETAIL")]
+    pub log: Option<LogDetail>,
+    /// Run only shard K of N: the trials at positions K-1, K-1+N, … in canonical order.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Complete the interrupted run in --out: run only the trials missing from summary.csv.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+/// One map of a run, ready to simulate.
+#[derive(Debug, Clone)]
+pub struct PlanMap {
+    /// What `run.yaml` records about it (name, fingerprint, config).
+    pub entry: MapEntry,
+    /// The ground truth.
+    pub truth: TruthGrid,
+    /// Its largest free component (start cells are drawn from it).
+    pub component: Vec<u32>,
+}
+
+/// Everything a run directory holds the trials of.
+#[derive(Debug, Clone)]
+pub struct RunPlan {
+    /// The maps, in canonical order.
+    pub maps: Vec<PlanMap>,
+    /// The strategies, in canonical order ([`Strategy::ALL`] order).
+    pub strategies: Vec<Strategy>,
+    /// First seed.
+    pub seed_base: u64,
+    /// Number of seeds.
+    pub seeds: u64,
+    /// MCAP detail.
+    pub log: LogDetail,
+    /// The shard, if any.
+    pub shard: Option<Shard>,
+}
+
+impl RunPlan {
+    /// The trials of this directory (its shard, or all), in canonical order.
+    pub fn specs(&self) -> Vec<TrialSpec> {
+        let seeds: Vec<u64> = (self.seed_base..self.seed_base + self.seeds).collect();
+        let all = trial_specs(self.maps.len(), &self.strategies, &seeds);
+        all.into_iter()
+            .enumerate()
+            .filter(|(pos, _)| self.shard.is_none_or(|s| s.contains(*pos)))
+            .map(|(_, spec)| spec)
+            .collect()
+    }
+
+    /// The key of `spec`.
+    pub fn key(&self, spec: &TrialSpec) -> TrialKey {
+        TrialKey {
+            map: self.maps[spec.map].entry.name.clone(),
+            strategy: spec.strategy,
+            seed: spec.seed,
+        }
+    }
+
+    /// The map names, in order.
+    pub fn map_names(&self) -> Vec<String> {
+        self.maps.iter().map(|m| m.entry.name.clone()).collect()
+    }
+
+    /// The manifest of this plan, made by `command`.
+    pub fn manifest(&self, command: String) -> Manifest {
+        Manifest {
+            format: FORMAT_VERSION,
+            command,
+            maps: self.maps.iter().map(|m| m.entry.clone()).collect(),
+            seed_base: self.seed_base,
+            seeds: self.seeds,
+            strategies: self.strategies.clone(),
+            log: self.log,
+            shard: self.shard,
+            trials: self.specs().len(),
+            merged_from: Vec::new(),
+        }
+    }
+
+    /// Where the MCAP log of `spec` goes inside the run directory `dir`: `trials/` for a
+    /// single map, `trials/<map>/` for several.
+    pub fn log_path(&self, dir: &Path, spec: &TrialSpec) -> PathBuf {
+        let mut p = dir.join("trials");
+        if self.maps.len() > 1 {
+            p.push(&self.maps[spec.map].entry.name);
+        }
+        p.join(format!("{}-seed{}.mcap", spec.strategy.name(), spec.seed))
+    }
+}
+
+/// Parses `--strategy`: a comma-separated list or `all`, returned deduplicated in
+/// [`Strategy::ALL`] order (the canonical order, however the list was typed).
+///
+/// # Errors
+/// Bad input for an unknown name or an empty list.
+pub fn parse_strategies(list: &str) -> anyhow::Result<Vec<Strategy>> {
+    if list.trim().eq_ignore_ascii_case("all") {
+        return Ok(Strategy::ALL.to_vec());
+    }
+    let mut picked = Vec::new();
+    for name in list.split(',').filter(|s| !s.trim().is_empty()) {
+        picked.push(name.parse::<Strategy>().bad_input(|| "--strategy")?);
+    }
+    if picked.is_empty() {
+        return Err(bad_input("--strategy: empty list (give names or `all`)"));
+    }
+    Ok(Strategy::ALL.into_iter().filter(|s| picked.contains(s)).collect())
+}
+
+/// Parses `--shard`.
+///
+/// # Errors
+/// Bad input unless it reads `K/N` with `1 <= K <= N`.
+pub fn parse_shard(text: &str) -> anyhow::Result<Shard> {
+    text.parse::<Shard>().map_err(bad_input)
+}
+
+/// Fails unless `dir` is absent or an empty directory: a run never writes into a directory
+/// that holds something else, so nothing there is overwritten.
+///
+/// # Errors
+/// Bad input saying what is in the way.
+pub fn check_out_is_free(dir: &Path) -> anyhow::Result<()> {
+    let shown = dir.display();
+    match std::fs::read_dir(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(_) if dir.exists() => {
+            Err(bad_input(format!("--out {shown}: exists and is not a directory")))
+        }
+        Err(e) => Err(bad_input(format!("--out {shown}: cannot read: {e}"))),
+        Ok(mut entries) => {
+            if dir.join(MANIFEST_FILE).exists() {
+                Err(bad_input(format!(
+                    "--out {shown} already holds a run ({MANIFEST_FILE}); add --resume to complete \
+                     it, or choose another --out"
+                )))
+            } else if entries.next().is_some() {
+                Err(bad_input(format!("--out {shown} is not empty; choose another --out")))
+            } else {
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The command line of this process, shell-quoted, starting with `mace`.
+pub fn command_line() -> String {
+    let mut words = vec!["mace".to_string()];
+    words.extend(std::env::args_os().skip(1).map(|a| shell_quote(&a.to_string_lossy())));
+    words.join(" ")
+}
+
+/// `word` as a POSIX shell reads it back: unchanged when it has only safe characters, else
+/// in single quotes.
+fn shell_quote(word: &str) -> String {
+    let safe = |c: char| c.is_ascii_alphanumeric() || "_-./,:=+@%".contains(c);
+    if !word.is_empty() && word.chars().all(safe) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', r"'\''"))
+    }
+}
+
+/// `YYYYmmdd-HHMMSS` in UTC for `secs` seconds after the Unix epoch (civil-from-days, the
+/// proleptic Gregorian calendar).
+fn utc_stamp(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}{month:02}{day:02}-{:02}{:02}{:02}", rem / 3600, rem % 3600 / 60, rem % 60)
+}
+
+/// `runs/<map>[+<map>…]-<stamp>[-shardKofN]`.
+fn default_out(names: &[String], shard: Option<Shard>) -> PathBuf {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let shard = shard.map(|s| format!("-shard{}of{}", s.index, s.count)).unwrap_or_default();
+    PathBuf::from("runs").join(format!("{}-{}{shard}", names.join("+"), utc_stamp(secs)))
+}
+
+/// Loads `--map` specs and records each in a [`PlanMap`] with its config.
+///
+/// # Errors
+/// Bad input for an unloadable map, two maps of one name, or a map with no free cell.
+fn load_maps(
+    specs: &[String],
+    config_of: impl Fn(&mapload::LoadedMap) -> anyhow::Result<configs::ResolvedConfig>,
+) -> anyhow::Result<Vec<PlanMap>> {
+    let mut maps: Vec<PlanMap> = Vec::new();
+    for spec in specs {
+        let loaded = mapload::load(spec)?;
+        if maps.iter().any(|m| m.entry.name == loaded.name) {
+            return Err(bad_input(format!(
+                "--map: two maps are named `{}`; rename one file",
+                loaded.name
+            )));
+        }
+        let resolved = config_of(&loaded)?;
+        let component = mace_sim::metrics::largest_component(&loaded.truth);
+        if component.is_empty() {
+            return Err(bad_input(format!("map `{spec}` has no free cell to start from")));
+        }
+        let g = *loaded.truth.geometry();
+        maps.push(PlanMap {
+            entry: MapEntry {
+                name: loaded.name.clone(),
+                spec: spec.clone(),
+                source: loaded.source.describe(),
+                cells: [g.width(), g.height()],
+                resolution_m: g.resolution_m(),
+                truth_fnv1a64: manifest::fingerprint(&loaded.truth),
+                config_source: resolved.source,
+                config: resolved.config,
+            },
+            truth: loaded.truth,
+            component,
+        });
+    }
+    Ok(maps)
+}
+
+/// A fresh run: the plan from the arguments and a new directory holding its `run.yaml`.
+fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
+    if args.map.is_empty() {
+        return Err(bad_input("--map is required (or --resume --out DIR to complete a run)"));
+    }
+    let strategies = parse_strategies(args.strategy.as_deref().unwrap_or("all"))?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let seeds = args.seeds.unwrap_or(DEFAULT_SEEDS);
+    let seed_base = args.seed_base.unwrap_or(0);
+    check_seeds(seed_base, seeds)?;
+    let config = args.config.as_deref().map(configs::read_config_file).transpose()?;
+    let maps = load_maps(&args.map, |m| match &config {
+        Some(c) => Ok(c.clone()),
+        None => configs::default_for(m),
+    })?;
+    let plan = RunPlan {
+        maps,
+        strategies,
+        seed_base,
+        seeds,
+        log: args.log.unwrap_or(LogDetail::Full),
+        shard,
+    };
+    let dir = args.out.clone().unwrap_or_else(|| default_out(&plan.map_names(), shard));
+    check_out_is_free(&dir)?;
+    std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let manifest = plan.manifest(command_line());
+    csv_out::write_text_atomically(&dir.join(MANIFEST_FILE), &manifest.to_yaml())?;
+    Ok((plan, dir))
+}
+
+/// Fails for zero seeds or a seed range past `u64::MAX`.
+fn check_seeds(seed_base: u64, seeds: u64) -> anyhow::Result<()> {
+    if seeds == 0 {
+        return Err(bad_input("--seeds must be at least 1"));
+    }
+    if seed_base.checked_add(seeds).is_none() {
+        return Err(bad_input(format!("--seed-base {seed_base} + --seeds {seeds} overflows")));
+    }
+    Ok(())
+}
+
+/// Runs one trial, writing its log when the plan asks for one.
+fn run_trial(plan: &RunPlan, dir: &Path, spec: &TrialSpec) -> anyhow::Result<TrialRecord> {
+    let m = &plan.maps[spec.map];
+    let key = plan.key(spec);
+    let start = mace_sim::trial::start_cell_in(&m.truth, &m.component, spec.seed)
+        .with_context(|| format!("{key}: no start cell"))?;
+    let cfg = &m.entry.config;
+    let trial = Trial::new(&m.entry.name, &m.truth, start, cfg, spec.strategy, spec.seed)
+        .with_context(|| format!("{key}: cannot set up the trial"))?;
+    let result = if plan.log == LogDetail::None {
+        trial.run(&mut ())
+    } else {
+        let path = plan.log_path(dir, spec);
+        let mut log = observer::McapObserver::create(
+            &path,
+            cfg.team_size,
+            m.truth.geometry(),
+            cfg.step_duration_s,
+            plan.log,
+        )?;
+        let result = trial.run(&mut log);
+        log.finish()?;
+        result
+    };
+    Ok(TrialRecord { row: TrialRow::from_result(&result), progress: progress_samples(&result) })
+}
+
+/// Reports trials as they end: a progress bar with ETA on a terminal, one line per trial
+/// otherwise (logs, CI, cluster jobs).
+struct Progress {
+    bar: Option<ProgressBar>,
+    total: usize,
+    done: AtomicUsize,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::new(total as u64);
+            if let Ok(style) = ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} trials, ETA {eta} {msg}",
+            ) {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            bar
+        });
+        Self { bar, total, done: AtomicUsize::new(0) }
+    }
+
+    fn trial_done(&self, record: &TrialRecord) {
+        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        let row = &record.row;
+        let what = if row.finished {
+            format!("finished at step {}", row.steps)
+        } else {
+            format!("unfinished after {} steps", row.steps)
+        };
+        match &self.bar {
+            Some(bar) => {
+                bar.set_message(format!("{}: {what}", row.key));
+                bar.inc(1);
+            }
+            None => eprintln!(
+                "[{n}/{}] {}: {what}, shared coverage {:.3}, {:.1} s",
+                self.total, row.key, row.shared_coverage, row.wall_s
+            ),
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+/// Runs `mace run`.
+///
+/// # Errors
+/// Bad input (exit 2) for wrong arguments, maps, configs or `--out`; internal failure when
+/// a file cannot be written or a trial fails (the finished trials stay in `summary.csv`,
+/// and `--resume` completes the run).
+pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
+    let threads = match args.threads {
+        Some(0) => return Err(bad_input("--threads must be at least 1")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let (plan, dir, done) = if args.resume {
+        resume::prepare(args)?
+    } else {
+        let (plan, dir) = start_fresh(args)?;
+        (plan, dir, BTreeMap::new())
+    };
+    let specs = plan.specs();
+    let done_in_order: Vec<&TrialRecord> =
+        specs.iter().filter_map(|s| done.get(&plan.key(s))).collect();
+    let mut appender = Appender::start(&dir, &done_in_order)?;
+    let todo: Vec<TrialSpec> =
+        specs.iter().filter(|s| !done.contains_key(&plan.key(s))).copied().collect();
+    if plan.log != LogDetail::None {
+        for spec in &todo {
+            let log_dir = plan.log_path(&dir, spec);
+            let log_dir = log_dir.parent().unwrap_or(&dir);
+            std::fs::create_dir_all(log_dir)
+                .with_context(|| format!("{}: cannot create", log_dir.display()))?;
+        }
+    }
+    if args.resume {
+        eprintln!(
+            "resuming {}: {} of {} trials done, {} to run",
+            dir.display(),
+            done.len(),
+            specs.len(),
+            todo.len()
+        );
+    }
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start the worker threads")?;
+    let progress = Progress::new(todo.len());
+    let appender_lock = Mutex::new(&mut appender);
+    let started = Instant::now();
+    let results: Vec<anyhow::Result<TrialRecord>> = pool.install(|| {
+        todo.par_iter()
+            .with_max_len(1)
+            .map(|spec| {
+                let record = run_trial(&plan, &dir, spec)?;
+                let mut app =
+                    appender_lock.lock().map_err(|_| anyhow::anyhow!("a trial panicked"))?;
+                app.append(&record)?;
+                drop(app);
+                progress.trial_done(&record);
+                Ok(record)
+            })
+            .collect()
+    });
+    progress.finish();
+    let mut new = BTreeMap::new();
+    for (spec, result) in todo.iter().zip(results) {
+        new.insert(plan.key(spec), result?);
+    }
+    let all: Vec<&TrialRecord> = specs
+        .iter()
+        .map(|s| {
+            let key = plan.key(s);
+            done.get(&key).or_else(|| new.get(&key)).context("a trial result went missing")
+        })
+        .collect::<anyhow::Result<_>>()?;
+    finish_outputs(&dir, &plan.map_names(), &plan.strategies, &all, out)?;
+    writeln!(
+        out,
+        "{} trials in {:.1} s on {threads} threads; results in {}",
+        todo.len(),
+        started.elapsed().as_secs_f64(),
+        dir.display()
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes the final CSVs in canonical order, `aggregate.csv` and the plots, and prints the
+/// finish tables. `records` must be in canonical order.
+///
+/// # Errors
+/// When a file cannot be written.
+pub fn finish_outputs(
+    dir: &Path,
+    maps: &[String],
+    strategies: &[Strategy],
+    records: &[&TrialRecord],
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
+    csv_out::write_all(dir, records)?;
+    let stats = report::finish_stats(maps, strategies, records);
+    report::write_aggregate(dir, &stats)?;
+    report::write_plots(dir, &stats, records)?;
+    report::print_tables(out, &stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn utc_stamps_by_hand() {
+        assert_eq!(utc_stamp(0), "19700101-000000");
+        // 2000-02-29 12:34:56 UTC, a leap day.
+        assert_eq!(utc_stamp(951_827_696), "20000229-123456");
+        // 2024-12-31 23:59:59 UTC.
+        assert_eq!(utc_stamp(1_735_689_599), "20241231-235959");
+    }
+
+    #[test]
+    fn strategies_come_back_in_canonical_order() {
+        let s = parse_strategies("opportunistic, mace,mace").unwrap();
+        assert_eq!(s, [Strategy::Mace, Strategy::Opportunistic]);
+        assert_eq!(parse_strategies("ALL").unwrap(), Strategy::ALL);
+        assert!(crate::error::is_bad_input(&parse_strategies("mace,nope").unwrap_err()));
+        assert!(parse_strategies(",").is_err());
+    }
+
+    #[test]
+    fn quoting_reads_back_in_a_shell() {
+        assert_eq!(shell_quote("maze,urban"), "maze,urban");
+        assert_eq!(shell_quote("my map.txt"), "'my map.txt'");
+        assert_eq!(shell_quote("it's"), r"'it'\''s'");
+        assert_eq!(shell_quote(""), "''");
+    }
+}
