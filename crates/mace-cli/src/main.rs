@@ -4,6 +4,7 @@
 //! `error: <file>: line 3: row has 2 cells, expected 3`.
 
 mod commands;
+mod configload;
 mod error;
 mod mapload;
 mod mcap_log;
