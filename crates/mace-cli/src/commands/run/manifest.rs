@@ -93,8 +93,8 @@ pub struct MapEntry {
     pub resolution_m: f64,
     /// [`fingerprint`] of the grid, so a changed map file is noticed.
     pub truth_fnv1a64: String,
-    /// Where the config came from (`--config FILE`, `shipped configs/NAME.yaml`,
-    /// `scaled_for(W x H m)`).
+    /// Where the config came from (the `--config` file, `configs/NAME.yaml (embedded)`, or
+    /// `defaults scaled to the map size`).
     pub config_source: String,
     /// The full resolved config.
     pub config: SimConfig,
@@ -274,7 +274,7 @@ mod tests {
                 cells: [3, 2],
                 resolution_m: 1.0,
                 truth_fnv1a64: fingerprint(&truth),
-                config_source: "scaled_for(3 x 2 m)".into(),
+                config_source: "defaults scaled to the map size".into(),
                 config: SimConfig::scaled_for([3.0, 2.0]),
             }],
             seed_base: 0,

@@ -16,7 +16,6 @@
 //! `mace merge` (`merge.rs`) combines shard directories into what one run would have written.
 //! The simulation itself is `mace_sim`; this module only orchestrates and writes files.
 
-mod configs;
 pub mod csv_out;
 pub mod manifest;
 pub mod merge;
@@ -24,6 +23,7 @@ mod observer;
 mod report;
 mod resume;
 
+use crate::configload;
 use crate::error::{BadInputExt as _, bad_input};
 use crate::mapload;
 use anyhow::Context as _;
@@ -267,7 +267,7 @@ fn default_out(names: &[String], shard: Option<Shard>) -> PathBuf {
 /// Bad input for an unloadable map, two maps of one name, or a map with no free cell.
 fn load_maps(
     specs: &[String],
-    config_of: impl Fn(&mapload::LoadedMap) -> anyhow::Result<configs::ResolvedConfig>,
+    config_of: impl Fn(&mapload::LoadedMap) -> anyhow::Result<configload::Resolved>,
 ) -> anyhow::Result<Vec<PlanMap>> {
     let mut maps: Vec<PlanMap> = Vec::new();
     for spec in specs {
@@ -312,11 +312,7 @@ fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
     let seeds = args.seeds.unwrap_or(DEFAULT_SEEDS);
     let seed_base = args.seed_base.unwrap_or(0);
     check_seeds(seed_base, seeds)?;
-    let config = args.config.as_deref().map(configs::read_config_file).transpose()?;
-    let maps = load_maps(&args.map, |m| match &config {
-        Some(c) => Ok(c.clone()),
-        None => configs::default_for(m),
-    })?;
+    let maps = load_maps(&args.map, |m| configload::resolve(m, args.config.as_deref()))?;
     let plan = RunPlan {
         maps,
         strategies,

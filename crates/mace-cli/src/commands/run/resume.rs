@@ -6,7 +6,8 @@
 
 use super::csv_out::{self, TrialKey, TrialRecord};
 use super::manifest::Manifest;
-use super::{Args, PlanMap, RunPlan, configs, load_maps, parse_shard, parse_strategies};
+use super::{Args, PlanMap, RunPlan, load_maps, parse_shard, parse_strategies};
+use crate::configload;
 use crate::error::bad_input;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -67,7 +68,6 @@ pub fn prepare(args: &Args) -> anyhow::Result<(RunPlan, PathBuf, BTreeMap<TrialK
             return Err(mismatch(format!("--shard {given}"), theirs));
         }
     }
-    let given_config = args.config.as_deref().map(configs::read_config_file).transpose()?;
 
     // The maps: the ones named on the command line, or the run's own; either way they must be
     // the run's maps, cell for cell, and their configs the run's.
@@ -78,13 +78,12 @@ pub fn prepare(args: &Args) -> anyhow::Result<(RunPlan, PathBuf, BTreeMap<TrialK
     };
     let recorded = |name: &str| manifest.maps.iter().find(|m| m.name == name);
     let maps: Vec<PlanMap> =
-        load_maps(&specs, |loaded| match (&given_config, recorded(&loaded.name)) {
-            (Some(c), _) => Ok(c.clone()),
-            (None, Some(entry)) => Ok(configs::ResolvedConfig {
+        load_maps(&specs, |loaded| match (&args.config, recorded(&loaded.name)) {
+            (None, Some(entry)) => Ok(configload::Resolved {
                 config: entry.config.clone(),
                 source: entry.config_source.clone(),
             }),
-            (None, None) => configs::default_for(loaded),
+            (file, _) => configload::resolve(loaded, file.as_deref()),
         })?;
     let names: Vec<&str> = maps.iter().map(|m| m.entry.name.as_str()).collect();
     let theirs: Vec<&str> = manifest.maps.iter().map(|m| m.name.as_str()).collect();
