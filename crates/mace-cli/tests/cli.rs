@@ -348,8 +348,9 @@ fn shared_schemas() -> Option<PathBuf> {
 
 /// Reads an MCAP log with every CRC checked and validates each message against its embedded
 /// schema and, for Foxglove types, against Foxglove's published schema when available.
-/// Returns the number of messages per topic.
-fn check_mcap(path: &Path, schemas: Option<&Path>) -> std::collections::BTreeMap<String, usize> {
+/// Returns the number of messages per topic, the `/scene` entity ids (robot numbers kept,
+/// e.g. `robot_0/path`, `corridor_0_1`) and the `/events` lines.
+fn check_mcap(path: &Path, schemas: Option<&Path>) -> LogContents {
     use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
     use std::io::Read as _;
     let bytes = fs::read(path).unwrap();
@@ -373,7 +374,7 @@ fn check_mcap(path: &Path, schemas: Option<&Path>) -> std::collections::BTreeMap
     }
     let mut validators: std::collections::BTreeMap<(String, bool), jsonschema::Validator> =
         Default::default();
-    let mut counts = std::collections::BTreeMap::new();
+    let mut contents = LogContents::default();
     let stream = mcap::MessageStream::new_with_options(
         &bytes,
         mcap::read::Options::ValidateChunkCrcs.into(),
@@ -406,9 +407,26 @@ fn check_mcap(path: &Path, schemas: Option<&Path>) -> std::collections::BTreeMap
         if schemas.is_some() && schema.name.starts_with("foxglove.") {
             check(true);
         }
-        *counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
+        match m.channel.topic.as_str() {
+            "/scene" => {
+                for e in json["entities"].as_array().unwrap() {
+                    contents.scene_ids.insert(e["id"].as_str().unwrap().to_string());
+                }
+            }
+            "/events" => contents.events.push(json["message"].as_str().unwrap().to_string()),
+            _ => {}
+        }
+        *contents.counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
     }
-    counts
+    contents
+}
+
+/// What [`check_mcap`] found in a log.
+#[derive(Default)]
+struct LogContents {
+    counts: std::collections::BTreeMap<String, usize>,
+    scene_ids: std::collections::BTreeSet<String>,
+    events: Vec<String>,
 }
 
 #[test]
@@ -482,11 +500,12 @@ fn run_writes_every_output() {
     logs.sort();
     assert_eq!(logs.len(), 6, "{logs:?}");
     for (log, r) in
-        logs.iter().zip(["mace", "opportunistic", "rendezvous"].iter().flat_map(|s| [s, s]))
+        logs.iter().zip(["mace", "opportunistic", "rendezvous"].into_iter().flat_map(|s| [s, s]))
     {
         assert_eq!(log.extension().unwrap(), "mcap", "no .part file left: {}", log.display());
         assert!(log.file_name().unwrap().to_str().unwrap().starts_with(r));
-        let counts = check_mcap(log, schemas.as_deref());
+        let log_contents = check_mcap(log, schemas.as_deref());
+        let counts = &log_contents.counts;
         for topic in [
             "/map/truth",
             "/robot_0/belief",
@@ -500,17 +519,36 @@ fn run_writes_every_output() {
         }
         assert_eq!(counts["/map/truth"], 1);
         assert_eq!(counts["/scene"], counts["/metrics"]);
+        let ids = &log_contents.scene_ids;
+        for id in ["robot_0", "robot_1/path", "robot_2/target", "robot_0/frontiers", "links"] {
+            assert!(ids.contains(id), "{}: no {id} in {ids:?}", log.display());
+        }
+        let events = &log_contents.events;
+        assert!(events.iter().any(|e| e.starts_with("link up ")), "{events:?}");
+        assert!(events.last().unwrap().starts_with("trial finished at step "), "{events:?}");
+        let corridors = ids.iter().any(|id| id.starts_with("corridor_"));
+        assert_eq!(corridors, r == "mace", "{}: corridors only for MACE", log.display());
+        if r == "mace" {
+            assert!(events.iter().any(|e| e.contains("scheduled at step")), "{events:?}");
+        }
+        if r == "rendezvous" {
+            assert!(events.iter().any(|e| e.starts_with("team meeting held")), "{events:?}");
+        }
     }
     // Metrics at step 0 and after every step.
     let seed0_mace = rows.iter().find(|r| r[1] == "mace" && r[2] == "0").unwrap();
     let steps: usize = seed0_mace[6].parse().unwrap();
-    assert_eq!(check_mcap(&out.join("trials/mace-seed0.mcap"), None)["/metrics"], steps + 1);
+    assert_eq!(check_mcap(&out.join("trials/mace-seed0.mcap"), None).counts["/metrics"], steps + 1);
 
     let summary_out = dir.0.join("summary-log");
     mace_run(&map, &cfg, &summary_out, &["--seeds", "1", "--strategy", "mace", "--log", "summary"]);
-    let counts = check_mcap(&summary_out.join("trials/mace-seed0.mcap"), schemas.as_deref());
+    let contents = check_mcap(&summary_out.join("trials/mace-seed0.mcap"), schemas.as_deref());
+    let counts = &contents.counts;
     assert!(counts.keys().all(|t| !t.contains("belief") && t != "/map/truth"), "{counts:?}");
     assert!(counts["/scene"] > 0 && counts["/events"] > 0 && counts["/metrics"] > 0);
+    let ids = &contents.scene_ids;
+    assert!(ids.contains("robot_0") && ids.contains("links"), "{ids:?}");
+    assert!(ids.iter().all(|id| !id.contains('/') && !id.starts_with("corridor_")), "{ids:?}");
 
     let none_out = dir.0.join("no-log");
     mace_run(&map, &cfg, &none_out, &["--seeds", "1", "--log", "none"]);
@@ -551,7 +589,10 @@ fn a_killed_run_resumes_to_the_same_results() {
     let before = written.matches('\n').count() - 1;
     assert!((1..18).contains(&before), "{before} trials recorded at the kill");
 
-    let mut resume = args.clone();
+    // The same command plus --resume, on two threads: the thread count may differ, and
+    // the final files must still come out in canonical order.
+    let mut resume: Vec<&str> = args.iter().map(|a| if *a == "1" { "2" } else { a }).collect();
+    assert!(resume.windows(2).any(|w| w == ["--threads", "2"]), "{resume:?}");
     resume.extend(["--out", path_str(&killed), "--resume"]);
     let out = mace(&resume);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));

@@ -380,7 +380,7 @@ impl Progress {
         let bar = std::io::stderr().is_terminal().then(|| {
             let bar = ProgressBar::new(total as u64);
             if let Ok(style) = ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:40}] {pos}/{len} trials, ETA {eta} {msg}",
+                "{elapsed_precise} [{bar:30}] {pos}/{len} trials, ETA {eta}  {wide_msg}",
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }
