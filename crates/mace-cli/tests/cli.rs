@@ -654,7 +654,12 @@ fn merged_shards_equal_the_unsharded_run() {
     assert_eq!(manifest["trials"], 9);
     assert_eq!(manifest["merged_from"].as_sequence().unwrap().len(), 2);
 
-    // A missing shard, a repeated shard and a shard of another run are refused.
+    // An occupied --out, a missing shard, a repeated shard and a shard of another run are
+    // refused.
+    let out =
+        mace(&["merge", path_str(&shards[0]), path_str(&shards[1]), "--out", path_str(&whole)]);
+    assert_bad_input(&out, &["already holds a run", "choose another --out"]);
+    assert!(!text(&out.stderr).contains("--resume"), "merge cannot resume");
     let out = mace(&["merge", path_str(&shards[0]), "--out", path_str(&dir.0.join("m1"))]);
     assert_bad_input(&out, &["leave 4 trials", "missing shards: 2/2"]);
     let out = mace(&[

@@ -6,8 +6,8 @@
 
 use super::csv_out::{TrialKey, TrialRecord};
 use super::manifest::{FORMAT_VERSION, Manifest};
+use super::{OutHint, check_out_is_free, csv_out, finish_outputs, resume};
 use super::{PlanMap, RunPlan};
-use super::{check_out_is_free, csv_out, finish_outputs, resume};
 use crate::error::bad_input;
 use anyhow::Context as _;
 use std::collections::BTreeMap;
@@ -53,7 +53,7 @@ pub fn merge(
     let Some(first_dir) = dirs.first() else {
         return Err(bad_input("mace merge: give at least one shard directory"));
     };
-    check_out_is_free(out_dir)?;
+    check_out_is_free(out_dir, OutHint::Fresh)?;
     let manifests: Vec<Manifest> =
         dirs.iter().map(|d| Manifest::read(d)).collect::<anyhow::Result<_>>()?;
     let reference = &manifests[0];

@@ -189,12 +189,21 @@ pub fn parse_shard(text: &str) -> anyhow::Result<Shard> {
     text.parse::<Shard>().map_err(bad_input)
 }
 
+/// What to suggest when `--out` already holds a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutHint {
+    /// `mace run`: `--resume` completes that run.
+    Resume,
+    /// `mace merge`: only another directory helps.
+    Fresh,
+}
+
 /// Fails unless `dir` is absent or an empty directory: a run never writes into a directory
 /// that holds something else, so nothing there is overwritten.
 ///
 /// # Errors
 /// Bad input saying what is in the way.
-pub fn check_out_is_free(dir: &Path) -> anyhow::Result<()> {
+pub fn check_out_is_free(dir: &Path, hint: OutHint) -> anyhow::Result<()> {
     let shown = dir.display();
     match std::fs::read_dir(dir) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
@@ -204,9 +213,12 @@ pub fn check_out_is_free(dir: &Path) -> anyhow::Result<()> {
         Err(e) => Err(bad_input(format!("--out {shown}: cannot read: {e}"))),
         Ok(mut entries) => {
             if dir.join(MANIFEST_FILE).exists() {
+                let advice = match hint {
+                    OutHint::Resume => "add --resume to complete it, or choose another --out",
+                    OutHint::Fresh => "choose another --out",
+                };
                 Err(bad_input(format!(
-                    "--out {shown} already holds a run ({MANIFEST_FILE}); add --resume to complete \
-                     it, or choose another --out"
+                    "--out {shown} already holds a run ({MANIFEST_FILE}); {advice}"
                 )))
             } else if entries.next().is_some() {
                 Err(bad_input(format!("--out {shown} is not empty; choose another --out")))
@@ -322,7 +334,7 @@ fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
         shard,
     };
     let dir = args.out.clone().unwrap_or_else(|| default_out(&plan.map_names(), shard));
-    check_out_is_free(&dir)?;
+    check_out_is_free(&dir, OutHint::Resume)?;
     std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let manifest = plan.manifest(command_line());
     csv_out::write_text_atomically(&dir.join(MANIFEST_FILE), &manifest.to_yaml())?;
