@@ -3,6 +3,7 @@
 //! log detail and shard. `mace run --resume` checks a command against it and `mace merge`
 //! checks that shard directories belong to one run. It does not run anything.
 
+use super::csv_out::TrialKey;
 use crate::error::bad_input;
 use mace_core::{Truth, TruthGrid};
 use mace_sim::{SimConfig, Strategy};
@@ -174,6 +175,22 @@ impl Manifest {
         Ok(m)
     }
 
+    /// The trials of this directory in canonical order (map, seed, strategy): its shard's,
+    /// or every trial of the run when `whole`.
+    pub fn trial_keys(&self, whole: bool) -> Vec<TrialKey> {
+        let seeds: Vec<u64> = (self.seed_base..self.seed_base.saturating_add(self.seeds)).collect();
+        mace_sim::trial_specs(self.maps.len(), &self.strategies, &seeds)
+            .into_iter()
+            .enumerate()
+            .filter(|(pos, _)| whole || self.shard.is_none_or(|s| s.contains(*pos)))
+            .map(|(_, spec)| TrialKey {
+                map: self.maps[spec.map].name.clone(),
+                strategy: spec.strategy,
+                seed: spec.seed,
+            })
+            .collect()
+    }
+
     /// The first difference between the run this manifest describes and `other`, ignoring
     /// the command line, the map arguments' spelling, the shard, the trial count and the
     /// merge sources (`log` is compared only when `with_log`). `None` when both describe the
@@ -285,6 +302,11 @@ mod tests {
             trials: 3,
             merged_from: vec![],
         };
+        let keys: Vec<u64> = m.trial_keys(false).iter().map(|k| k.seed).collect();
+        // Six trials (seed 0 and 1 × three strategies); shard 1/2 holds positions 0, 2, 4.
+        assert_eq!(keys, [0, 0, 1]);
+        assert_eq!(m.trial_keys(false)[1].strategy, Strategy::Opportunistic);
+        assert_eq!(m.trial_keys(true).len(), 6);
         let back: Manifest = serde_yaml::from_str(&m.to_yaml()).unwrap();
         assert_eq!(back, m);
         let mut other = m.clone();

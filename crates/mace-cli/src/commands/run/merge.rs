@@ -7,36 +7,11 @@
 use super::csv_out::{TrialKey, TrialRecord};
 use super::manifest::{FORMAT_VERSION, Manifest};
 use super::{OutHint, check_out_is_free, csv_out, finish_outputs, resume};
-use super::{PlanMap, RunPlan};
 use crate::error::bad_input;
 use anyhow::Context as _;
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-/// A plan with the maps of `manifest` but no grids: enough to list and key its trials.
-fn plan_of(manifest: &Manifest) -> RunPlan {
-    RunPlan {
-        maps: manifest
-            .maps
-            .iter()
-            .map(|entry| PlanMap {
-                entry: entry.clone(),
-                truth: mace_core::TruthGrid::filled(
-                    // Never simulated: a placeholder grid, since only names are used.
-                    mace_core::GridGeometry::new(1, 1, 1.0, [0.0, 0.0]).expect("a 1 x 1 grid"),
-                    mace_core::Truth::Free,
-                ),
-                component: Vec::new(),
-            })
-            .collect(),
-        strategies: manifest.strategies.clone(),
-        seed_base: manifest.seed_base,
-        seeds: manifest.seeds,
-        log: manifest.log,
-        shard: manifest.shard,
-    }
-}
 
 /// Merges `dirs` into `out_dir`, printing the finish tables to `out`.
 ///
@@ -66,13 +41,11 @@ pub fn merge(
             )));
         }
     }
-    let mut whole = plan_of(reference);
-    whole.shard = None;
     let mut owner: BTreeMap<TrialKey, (usize, TrialRecord)> = BTreeMap::new();
     for (i, (dir, m)) in dirs.iter().zip(&manifests).enumerate() {
-        let plan = plan_of(m);
-        let expected = plan.specs().len();
-        let done = resume::read_done(&plan, dir)?;
+        let keys = m.trial_keys(false);
+        let expected = keys.len();
+        let done = resume::read_done(&keys, dir)?;
         if done.len() != expected {
             let which = m.shard.map_or("the run".to_string(), |s| format!("shard {s}"));
             return Err(bad_input(format!(
@@ -94,9 +67,8 @@ pub fn merge(
             owner.insert(key, (i, record));
         }
     }
-    let specs = whole.specs();
-    let missing: Vec<TrialKey> =
-        specs.iter().map(|s| whole.key(s)).filter(|k| !owner.contains_key(k)).collect();
+    let all = reference.trial_keys(true);
+    let missing: Vec<&TrialKey> = all.iter().filter(|k| !owner.contains_key(k)).collect();
     if let Some(example) = missing.first() {
         let count = reference.shard.map_or(1, |s| s.count);
         let present: Vec<u32> = manifests.iter().filter_map(|m| m.shard.map(|s| s.index)).collect();
@@ -112,7 +84,7 @@ pub fn merge(
             }
         )));
     }
-    let records: Vec<&TrialRecord> = specs.iter().map(|s| &owner[&whole.key(s)].1).collect();
+    let records: Vec<&TrialRecord> = all.iter().map(|k| &owner[k].1).collect();
 
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("{}: cannot create", out_dir.display()))?;
@@ -120,7 +92,7 @@ pub fn merge(
         format: FORMAT_VERSION,
         command,
         shard: None,
-        trials: specs.len(),
+        trials: all.len(),
         merged_from: dirs.iter().map(|d| d.display().to_string()).collect(),
         ..reference.clone()
     };
@@ -128,11 +100,12 @@ pub fn merge(
         &out_dir.join(super::manifest::MANIFEST_FILE),
         &manifest.to_yaml(),
     )?;
-    finish_outputs(out_dir, &whole.map_names(), &whole.strategies, &records, out)?;
+    let names: Vec<String> = reference.maps.iter().map(|m| m.name.clone()).collect();
+    finish_outputs(out_dir, &names, &reference.strategies, &records, out)?;
     writeln!(
         out,
         "merged {} trials from {} directories into {}",
-        specs.len(),
+        all.len(),
         dirs.len(),
         out_dir.display()
     )?;

@@ -121,21 +121,22 @@ pub fn prepare(args: &Args) -> anyhow::Result<(RunPlan, PathBuf, BTreeMap<TrialK
         log: manifest.log,
         shard: manifest.shard,
     };
-    let done = read_done(&plan, &dir)?;
+    let keys: Vec<TrialKey> = plan.specs().iter().map(|s| plan.key(s)).collect();
+    let done = read_done(&keys, &dir)?;
     Ok((plan, dir, done))
 }
 
-/// The complete trials in `dir`'s CSVs that belong to `plan`, with their progress rows.
+/// The complete trials in `dir`'s CSVs, which must all be among `expected`, with their
+/// progress rows.
 ///
 /// # Errors
-/// Bad input for a row of a trial outside the plan, a trial listed twice, or a malformed
+/// Bad input for a row of a trial outside `expected`, a trial listed twice, or a malformed
 /// complete row.
 pub fn read_done(
-    plan: &RunPlan,
+    expected: &[TrialKey],
     dir: &std::path::Path,
 ) -> anyhow::Result<BTreeMap<TrialKey, TrialRecord>> {
-    let expected: std::collections::BTreeSet<TrialKey> =
-        plan.specs().iter().map(|s| plan.key(s)).collect();
+    let expected: std::collections::BTreeSet<&TrialKey> = expected.iter().collect();
     let summary_path = dir.join(csv_out::SUMMARY_FILE);
     let shown = summary_path.display();
     let rows = csv_out::read_summary(dir).map_err(|e| bad_input(format!("{e:#}")))?;
