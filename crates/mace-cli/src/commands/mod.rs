@@ -5,6 +5,8 @@
 pub mod analyze;
 pub mod map;
 pub mod maps;
+pub mod merge;
+pub mod run;
 pub mod scen;
 pub mod vop;
 
@@ -25,6 +27,10 @@ pub enum Command {
     Analyze(analyze::Args),
     /// Solve budgeted vehicle-orienteering instances (the MACE detour planner on its own).
     Vop(vop::VopArgs),
+    /// Run exploration trials: maps x strategies x seeds, with CSVs, plots and MCAP logs.
+    Run(run::Args),
+    /// Combine the shard directories of a `mace run --shard K/N` sweep.
+    Merge(merge::Args),
 }
 
 /// Runs `command`, writing its report to `out`.
@@ -42,5 +48,7 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
             vop::run_to(args, out).map_err(|e| crate::error::bad_input(format!("{e:#}")))?;
             Ok(ExitCode::SUCCESS)
         }
+        Command::Run(args) => run::run(args, out),
+        Command::Merge(args) => merge::run(args, out),
     }
 }
