@@ -272,7 +272,7 @@ fn mace_run(map: &Path, cfg: &Path, out: &Path, extra: &[&str]) -> Output {
     output
 }
 
-const SUMMARY_COLUMNS: [&str; 22] = [
+const SUMMARY_COLUMNS: [&str; 25] = [
     "map",
     "strategy",
     "seed",
@@ -293,6 +293,9 @@ const SUMMARY_COLUMNS: [&str; 22] = [
     "windows_missed",
     "forced_rendezvous",
     "meetings",
+    "comm_travel_steps",
+    "wait_steps",
+    "redundant_cells",
     "planner_s",
     "wall_s",
 ];

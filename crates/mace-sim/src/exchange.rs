@@ -119,7 +119,9 @@ fn pull(dst: &mut Robot, src: &Robot, src_len: usize, coverage: &mut Coverage) -
     });
     dst.synced[src.id] = src_len;
     let id = dst.id;
-    dst.absorb_journal_tail(before, |i| coverage.on_known_free(id, i));
+    dst.absorb_journal_tail(before, |i| {
+        coverage.on_known_free(id, i);
+    });
     n
 }
 

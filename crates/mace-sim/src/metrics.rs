@@ -118,11 +118,14 @@ impl Coverage {
     }
 
     /// Robot `robot` now knows cell `idx` free. Must be called once per robot and cell.
+    /// Returns whether another robot already knew it (for sensing, that is redundant
+    /// exploration).
     #[inline]
-    pub fn on_known_free(&mut self, robot: usize, idx: usize) {
+    pub fn on_known_free(&mut self, robot: usize, idx: usize) -> bool {
         if !self.explorable[idx] {
-            return;
+            return false;
         }
+        let known_before = self.known_by[idx] > 0;
         self.per_robot[robot] += 1;
         self.known_by[idx] += 1;
         if self.known_by[idx] == 1 {
@@ -131,6 +134,7 @@ impl Coverage {
         if self.known_by[idx] == self.team_size {
             self.shared += 1;
         }
+        known_before
     }
 
     /// Number of explorable cells.
@@ -170,7 +174,7 @@ pub struct StepRecord {
     pub shared: f32,
 }
 
-/// Counters of communication events over a trial.
+/// Counters of communication events, and of the effort they cost, over a trial.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct CommStats {
     /// Link-up events (a pair coming into communication).
@@ -192,6 +196,14 @@ pub struct CommStats {
     pub forced_rendezvous: u32,
     /// Whole-team meetings held (Rendezvous).
     pub meetings: u32,
+    /// Robot-steps spent heading for a teammate (MACE detours and corridor trips,
+    /// Rendezvous returns), summed over robots.
+    pub comm_travel_steps: u64,
+    /// Robot-steps spent waiting at a corridor or meeting point, summed over robots.
+    pub wait_steps: u64,
+    /// Explorable cells a robot sensed itself although a teammate already knew them
+    /// (redundant exploration), summed over robots.
+    pub redundant_cells: u64,
 }
 
 /// The outcome of one trial.
@@ -252,9 +264,9 @@ mod tests {
     fn union_and_intersection() {
         let t = movingai::parse("type octile\nheight 1\nwidth 4\nmap\n....\n").unwrap();
         let mut c = Coverage::new(&t, Cell::new(0, 0), 2);
-        c.on_known_free(0, 0);
-        c.on_known_free(0, 1);
-        c.on_known_free(1, 1);
+        assert!(!c.on_known_free(0, 0));
+        assert!(!c.on_known_free(0, 1));
+        assert!(c.on_known_free(1, 1), "robot 0 knew it already");
         assert_eq!(c.global(), 0.5);
         assert_eq!(c.shared(), 0.25);
         assert_eq!(c.robot(1), 0.25);

@@ -250,7 +250,11 @@ impl<'a> Trial<'a> {
             });
             let coverage = &mut self.coverage;
             let id = r.id;
-            r.absorb_journal_tail(before, |i| coverage.on_known_free(id, i));
+            let mut redundant = 0;
+            r.absorb_journal_tail(before, |i| {
+                redundant += u64::from(coverage.on_known_free(id, i))
+            });
+            self.comm.redundant_cells += redundant;
             if r.done && !r.frontiers.is_empty() {
                 r.done = false;
             }
@@ -364,6 +368,11 @@ impl<'a> Trial<'a> {
         let t = self.t;
         for i in 0..self.robots.len() {
             let r = &mut self.robots[i];
+            if r.wait.is_some() {
+                self.comm.wait_steps += 1;
+            } else if r.target.is_some_and(|x| !matches!(x.kind, TargetKind::Frontier)) {
+                self.comm.comm_travel_steps += 1;
+            }
             if r.wait.is_some() || r.target.is_none() {
                 r.carry_cells = 0.0;
                 continue;

@@ -24,7 +24,7 @@ pub const PROGRESS_FILE: &str = "progress.csv";
 pub const PROGRESS_EVERY_STEPS: u64 = 10;
 
 /// Columns of `summary.csv`, in order.
-pub const SUMMARY_HEADER: [&str; 22] = [
+pub const SUMMARY_HEADER: [&str; 25] = [
     "map",
     "strategy",
     "seed",
@@ -45,6 +45,9 @@ pub const SUMMARY_HEADER: [&str; 22] = [
     "windows_missed",
     "forced_rendezvous",
     "meetings",
+    "comm_travel_steps",
+    "wait_steps",
+    "redundant_cells",
     "planner_s",
     "wall_s",
 ];
@@ -147,6 +150,9 @@ impl TrialRow {
             c.windows_missed.to_string(),
             c.forced_rendezvous.to_string(),
             c.meetings.to_string(),
+            c.comm_travel_steps.to_string(),
+            c.wait_steps.to_string(),
+            c.redundant_cells.to_string(),
             format!("{:.4}", self.planner_s),
             format!("{:.4}", self.wall_s),
         ]
@@ -205,9 +211,12 @@ impl TrialRow {
                 windows_missed: small(17)?,
                 forced_rendezvous: small(18)?,
                 meetings: small(19)?,
+                comm_travel_steps: num(20)?,
+                wait_steps: num(21)?,
+                redundant_cells: num(22)?,
             },
-            planner_s: real(20, f(20))?,
-            wall_s: real(21, f(21))?,
+            planner_s: real(23, f(23))?,
+            wall_s: real(24, f(24))?,
         })
     }
 }
