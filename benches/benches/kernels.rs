@@ -1,0 +1,131 @@
+//! Criterion benches of the per-step kernels on the shipped `urban` map (600 x 500 cells,
+//! 1 m per cell): the LiDAR sensor (`sense`, 200 m) into an empty belief and into one that
+//! already knows the surroundings, the information-gain ray cast (60 m) on a half-known
+//! belief, the integer distance field (`DistanceField::compute`) over every free cell and,
+//! for comparison, the exact f64 Dijkstra of `paths`. The map is generated in memory, so the
+//! bench reads no file.
+//!
+//! Run: `cargo bench -p mace-benches --bench kernels` (about a minute).
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use mace_core::distance_field::DistanceField;
+use mace_core::grid::{Belief, BeliefGrid, Cell, Grid, TruthGrid};
+use mace_core::mapgen::generate_shipped;
+use mace_core::paths::{PathScratch, dijkstra};
+use mace_core::sensing::{information_gain, sense};
+use mace_core::visibility::FovScratch;
+use std::hint::black_box;
+use std::time::Duration;
+
+const LIDAR_RANGE_CELLS: f64 = 200.0;
+const GAIN_RANGE_CELLS: f64 = 60.0;
+
+/// The truly free cell nearest to `target` satisfying `keep` (ties to the lowest index).
+fn nearest_free(truth: &TruthGrid, target: Cell, keep: impl Fn(Cell) -> bool) -> Cell {
+    let geom = truth.geometry();
+    (0..truth.len())
+        .map(|i| geom.cell(i))
+        .filter(|&c| truth.is_free(c) && keep(c))
+        .min_by_key(|&c| c.dist2_cells(target))
+        .expect("the urban map has free cells")
+}
+
+/// The belief of a robot that knows the west half of the map (columns `< width / 2`) exactly
+/// and nothing of the east half.
+fn west_half_known(truth: &TruthGrid) -> BeliefGrid {
+    let geom = *truth.geometry();
+    let half = geom.width() as i32 / 2;
+    let cells = (0..truth.len())
+        .map(|i| if geom.cell(i).x < half { Belief::from(truth.at(i)) } else { Belief::Unknown })
+        .collect();
+    Grid::from_cells(geom, cells).expect("same size as the truth")
+}
+
+fn bench_kernels(c: &mut Criterion) {
+    let truth = generate_shipped("urban").expect("urban is a shipped map");
+    let geom = *truth.geometry();
+    let centre = Cell::new(geom.width() as i32 / 2, geom.height() as i32 / 2);
+    let street = nearest_free(&truth, centre, |_| true);
+    let mut fov = FovScratch::new();
+
+    let empty = BeliefGrid::unknown(geom);
+    let mut known_here = empty.clone();
+    let n_visible = sense(&truth, &mut known_here, street, LIDAR_RANGE_CELLS, &mut fov, |_, _| ());
+
+    // Gain points: the free cells of the known half nearest to 16 points on the boundary
+    // column, i.e. frontier-like cells where a planner would ask for a gain.
+    let half_known = west_half_known(&truth);
+    let half = geom.width() as i32 / 2;
+    let gain_points: Vec<Cell> = (0..16)
+        .map(|k| {
+            let y = (geom.height() as i32 * (2 * k + 1)) / 32;
+            nearest_free(&truth, Cell::new(half - 1, y), |c| c.x < half)
+        })
+        .collect();
+    let total_gain: u32 = gain_points
+        .iter()
+        .map(|&p| information_gain(&half_known, p, GAIN_RANGE_CELLS, &mut fov))
+        .sum();
+
+    let free = |i: usize| truth.cells()[i] == mace_core::grid::Truth::Free;
+    let mut field = DistanceField::new(&geom);
+    field.compute(free, &[street], None);
+    let n_reached = field.reached().count();
+    eprintln!(
+        "kernels bench: urban {}x{}, street cell ({}, {}), {n_visible} cells visible at \
+         {LIDAR_RANGE_CELLS} m, gain {total_gain} over {} points at {GAIN_RANGE_CELLS} m, \
+         {n_reached} cells in the distance field",
+        geom.width(),
+        geom.height(),
+        street.x,
+        street.y,
+        gain_points.len(),
+    );
+
+    let mut group = c.benchmark_group("kernels");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(3));
+
+    group.bench_function("sense_200m_empty_belief", |b| {
+        b.iter_batched_ref(
+            || empty.clone(),
+            |belief| {
+                sense(&truth, belief, black_box(street), LIDAR_RANGE_CELLS, &mut fov, |_, _| ())
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    group.bench_function("sense_200m_known_surroundings", |b| {
+        b.iter(|| {
+            sense(
+                &truth,
+                &mut known_here,
+                black_box(street),
+                LIDAR_RANGE_CELLS,
+                &mut fov,
+                |_, _| (),
+            )
+        })
+    });
+    group.bench_function("information_gain_60m_half_known_x16", |b| {
+        b.iter(|| {
+            gain_points
+                .iter()
+                .map(|&p| information_gain(&half_known, black_box(p), GAIN_RANGE_CELLS, &mut fov))
+                .sum::<u32>()
+        })
+    });
+    group.bench_function("distance_field_compute_all_free", |b| {
+        b.iter(|| field.compute(free, black_box(&[street]), None))
+    });
+    let mut exact = PathScratch::new(&geom);
+    group.bench_function("paths_dijkstra_all_free", |b| {
+        b.iter(|| dijkstra(&geom, free, black_box(street), None, &mut exact))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_kernels);
+criterion_main!(benches);
