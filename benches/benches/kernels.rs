@@ -49,6 +49,19 @@ fn bench_kernels(c: &mut Criterion) {
     let mut fov = FovScratch::new();
 
     let empty = BeliefGrid::unknown(geom);
+    // Sixteen more sensing positions, the street cells nearest to a 4 x 4 lattice over the
+    // map, so that one figure does not hang on one street's view.
+    let spread: Vec<Cell> = (0..16)
+        .map(|k| {
+            let x = (geom.width() as i32 * (2 * (k % 4) + 1)) / 8;
+            let y = (geom.height() as i32 * (2 * (k / 4) + 1)) / 8;
+            nearest_free(&truth, Cell::new(x, y), |_| true)
+        })
+        .collect();
+    let n_spread: usize = spread
+        .iter()
+        .map(|&p| sense(&truth, &mut empty.clone(), p, LIDAR_RANGE_CELLS, &mut fov, |_, _| ()))
+        .sum();
     let mut known_here = empty.clone();
     let n_visible = sense(&truth, &mut known_here, street, LIDAR_RANGE_CELLS, &mut fov, |_, _| ());
 
@@ -73,7 +86,8 @@ fn bench_kernels(c: &mut Criterion) {
     let n_reached = field.reached().count();
     eprintln!(
         "kernels bench: urban {}x{}, street cell ({}, {}), {n_visible} cells visible at \
-         {LIDAR_RANGE_CELLS} m, gain {total_gain} over {} points at {GAIN_RANGE_CELLS} m, \
+         {LIDAR_RANGE_CELLS} m ({n_spread} from the 16 spread positions), gain {total_gain} \
+         over {} points at {GAIN_RANGE_CELLS} m, \
          {n_reached} cells in the distance field",
         geom.width(),
         geom.height(),
@@ -93,6 +107,17 @@ fn bench_kernels(c: &mut Criterion) {
             || empty.clone(),
             |belief| {
                 sense(&truth, belief, black_box(street), LIDAR_RANGE_CELLS, &mut fov, |_, _| ())
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    group.bench_function("sense_200m_empty_belief_x16", |b| {
+        b.iter_batched_ref(
+            || empty.clone(),
+            |belief| {
+                for &p in &spread {
+                    sense(&truth, belief, black_box(p), LIDAR_RANGE_CELLS, &mut fov, |_, _| ());
+                }
             },
             BatchSize::LargeInput,
         )
