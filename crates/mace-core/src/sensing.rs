@@ -5,8 +5,8 @@
 //! touches no occupied cell before it (an occupied cell that stops a ray is itself observed),
 //! exactly [`crate::visibility`]'s visible set on the ground truth.
 
-use crate::grid::{Belief, BeliefGrid, Cell, TruthGrid};
-use crate::visibility::{FovScratch, for_each_visible};
+use crate::grid::{Belief, BeliefGrid, Cell, Truth, TruthGrid};
+use crate::visibility::{FovScratch, for_each_visible_idx};
 
 /// Updates `belief` with everything visible from `pos` within `range_cells`, copying the true
 /// state of each newly observed cell. Calls `on_new(cell_idx, state)` for every cell that was
@@ -28,17 +28,17 @@ pub fn sense(
 ) -> usize {
     debug_assert_eq!(truth.geometry(), belief.geometry());
     let geom = *truth.geometry();
+    let truth_cells = truth.cells();
     let mut n_new = 0;
-    for_each_visible(
+    for_each_visible_idx(
         pos,
         range_cells,
         &geom,
-        |c| truth.is_blocked(c),
+        |i| truth_cells[i] == Truth::Occupied,
         scratch,
-        |c| {
-            let i = geom.idx(c);
+        |i| {
             if belief.at(i) == Belief::Unknown {
-                let state = Belief::from(truth.at(i));
+                let state = Belief::from(truth_cells[i]);
                 belief.set(i, state);
                 n_new += 1;
                 on_new(i, state);
@@ -60,19 +60,23 @@ pub fn information_gain(
     range_cells: f64,
     scratch: &mut FovScratch,
 ) -> u32 {
-    let geom = *belief.geometry();
-    let opaque = |c: Cell| belief.get(c).is_none_or(|b| b == Belief::Occupied);
+    let cells = belief.cells();
     let mut gain = 0u32;
-    for_each_visible(pos, range_cells, &geom, opaque, scratch, |c| {
-        gain += u32::from(belief.at(geom.idx(c)) == Belief::Unknown);
-    });
+    for_each_visible_idx(
+        pos,
+        range_cells,
+        belief.geometry(),
+        |i| cells[i] == Belief::Occupied,
+        scratch,
+        |i| gain += u32::from(cells[i] == Belief::Unknown),
+    );
     gain
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::{Grid, GridGeometry, Truth};
+    use crate::grid::{Grid, GridGeometry};
     use proptest::prelude::*;
 
     fn truth_from_bits(w: u32, h: u32, seed: u64, density: u64) -> TruthGrid {

@@ -4,7 +4,9 @@
 //! The result equals `{ b : |a − b| ≤ range, los(a, b) }` for the definition of
 //! [`crate::los`] (closed squares, corners block), including blocking cells at the edge of
 //! sight, which are visible themselves. A property test checks this against a brute-force
-//! loop over [`crate::los::los`].
+//! loop over [`crate::los::los`]. Cells outside the grid count as blocking; they cannot
+//! change what is visible inside it, because the segment between two cell centres of the
+//! grid stays half a cell away from every square outside it.
 //!
 //! **Algorithm.** The plane around `origin` is split into eight octants; each is scanned row
 //! by row (row `d` = distance along the octant's major axis), keeping the set of slopes `m`
@@ -13,6 +15,17 @@
 //! rays from the origin centre that meet it. A cell `(d, c)` is visible when `c/d` lies in the
 //! surviving set (plus two corner rules for the diagonal; see `scan_octant`). Slopes are exact
 //! rationals, so there is no epsilon anywhere.
+//!
+//! **Speed.** Each surviving interval is turned into two integer column ranges per row (the
+//! columns to test for blocking, and the visible ones) with one division per end, so the
+//! per-cell work is one predicate call on a flat index and two integer compares. Cells are
+//! addressed by flat index with per-octant strides; the part of a row beyond the grid is
+//! clamped away (it is one blocking run, never visited), and rows beyond the grid end the
+//! scan. A run of adjacent blocking cells in a row casts one merged shadow, and the shadows
+//! are subtracted from the sorted open set in one merging sweep. The range rim of each row is
+//! computed once per call and shared by the eight octants. [`for_each_visible_idx`] is the
+//! fast entry point (predicate and visitor on flat indices); [`for_each_visible`] wraps it
+//! for callers that think in [`Cell`]s.
 //!
 //! # Complexity
 //! Each row visits only the columns inside surviving intervals plus one column at each
@@ -24,7 +37,7 @@
 use crate::grid::{Cell, GridGeometry};
 use std::cmp::Ordering;
 
-/// A non-negative rational slope `num / den` with `den > 0`, compared exactly.
+/// A rational slope `num / den` with `den > 0`, compared exactly.
 #[derive(Clone, Copy, Debug)]
 struct Slope {
     num: i64,
@@ -40,20 +53,18 @@ impl Slope {
         (self.num * other.den).cmp(&(other.num * self.den))
     }
 
-    /// Largest integer `c` with `c ≤ self · d`.
+    /// `(⌊self · d⌋, ⌈self · d⌉)` for a non-negative slope and `d ≥ 0`, with one division.
     #[inline]
-    fn floor_mul(self, d: i64) -> i64 {
-        (self.num * d).div_euclid(self.den)
-    }
-
-    /// Smallest integer `c` with `c ≥ self · d`.
-    #[inline]
-    fn ceil_mul(self, d: i64) -> i64 {
-        -((-self.num * d).div_euclid(self.den))
+    fn floor_ceil_mul(self, d: i64) -> (i64, i64) {
+        debug_assert!(self.num >= 0 && d >= 0);
+        let p = self.num * d;
+        let q = p / self.den;
+        (q, q + i64::from(q * self.den != p))
     }
 }
 
-/// An interval of slopes that no blocking square has touched yet.
+/// An interval of slopes that no blocking square has touched yet. Both ends are
+/// non-negative: the initial interval starts at 0 and every later one is a piece of it.
 #[derive(Clone, Copy, Debug)]
 struct Interval {
     lo: Slope,
@@ -62,33 +73,18 @@ struct Interval {
     hi_incl: bool,
 }
 
-impl Interval {
-    /// Whether slope `c / d` lies in the interval.
-    #[inline]
-    fn contains(&self, c: i64, d: i64) -> bool {
-        let s = Slope { num: c, den: d };
-        let above = match s.cmp(self.lo) {
-            Ordering::Greater => true,
-            Ordering::Equal => self.lo_incl,
-            Ordering::Less => false,
-        };
-        above
-            && match s.cmp(self.hi) {
-                Ordering::Less => true,
-                Ordering::Equal => self.hi_incl,
-                Ordering::Greater => false,
-            }
-    }
-}
-
-/// Reusable buffers for [`for_each_visible`]. Keep one per thread (or per robot) to avoid
-/// allocating on every scan.
+/// Reusable buffers for [`for_each_visible`] and [`for_each_visible_idx`]. Keep one per
+/// thread (or per robot) to avoid allocating on every scan.
 #[derive(Debug, Default, Clone)]
 pub struct FovScratch {
     open: Vec<Interval>,
     next: Vec<Interval>,
-    /// Closed slope intervals removed by the blocking squares of the current row.
-    shadows: Vec<(Slope, Slope)>,
+    /// Runs `(first, last)` of adjacent blocking columns in the current row, ascending.
+    runs: Vec<(i64, i64)>,
+    /// Per row `d` of the current call: `(c_vis, c_blk)`, the last column within range and
+    /// the last column whose square can still touch a segment that ends within range.
+    /// Filled lazily, since most octants end long before the range does.
+    rows: Vec<(i64, i64)>,
 }
 
 impl FovScratch {
@@ -113,7 +109,10 @@ const OCTANTS: [(bool, i32, i32); 8] = [
 
 /// Calls `visit` once for every cell of `geom` within `range_cells` of `origin` (centre to
 /// centre) that is in line of sight from it, `origin` included. `blocked` says which cells
-/// stop sight; it is asked about cells outside the grid too and should answer `true` there.
+/// stop sight; it is asked only about cells inside the grid (those outside block).
+///
+/// A convenience wrapper of [`for_each_visible_idx`], which is faster when the caller can
+/// answer on flat indices.
 ///
 /// # Complexity
 /// `O(V + B + range)`; see the module docs.
@@ -125,131 +124,267 @@ pub fn for_each_visible(
     scratch: &mut FovScratch,
     mut visit: impl FnMut(Cell),
 ) {
+    for_each_visible_idx(
+        origin,
+        range_cells,
+        geom,
+        |i| blocked(geom.cell(i)),
+        scratch,
+        |i| visit(geom.cell(i)),
+    );
+}
+
+/// Where an octant's cells lie in the flat grid, and how far it reaches inside it.
+#[derive(Clone, Copy, Debug)]
+struct Octant {
+    origin_idx: i64,
+    /// Flat-index step of one row (`d + 1`) and of one column (`c + 1`).
+    major_stride: i64,
+    minor_stride: i64,
+    /// Largest `d` and `c` still inside the grid.
+    major_room: i64,
+    minor_room: i64,
+    /// Smallest and (relative to `d`) largest emitted column: each axis and diagonal cell
+    /// lies in two octants and is emitted from one only.
+    first_emit: i64,
+    diag_emit_gap: i64,
+}
+
+impl Octant {
+    #[inline]
+    fn idx(&self, d: i64, c: i64) -> usize {
+        debug_assert!(d <= self.major_room && c <= self.minor_room);
+        (self.origin_idx + d * self.major_stride + c * self.minor_stride) as usize
+    }
+}
+
+/// [`for_each_visible`] on flat indices: calls `visit(cell_idx)` once for every visible cell
+/// of `geom`, `origin` included. `blocked(cell_idx)` is asked only about cells inside the
+/// grid; cells outside block.
+///
+/// # Complexity
+/// `O(V + B + range)`; see the module docs.
+pub fn for_each_visible_idx(
+    origin: Cell,
+    range_cells: f64,
+    geom: &GridGeometry,
+    blocked: impl Fn(usize) -> bool,
+    scratch: &mut FovScratch,
+    mut visit: impl FnMut(usize),
+) {
     if !geom.contains(origin) || range_cells.is_nan() || range_cells < 0.0 {
         return;
     }
-    visit(origin);
-    // Range on integer offsets: d² + c² ≤ r2. Clamp so the arithmetic stays in i64.
+    let origin_idx = geom.idx(origin);
+    visit(origin_idx);
+    // Range on integer offsets: d² + c² ≤ r2, evaluated in f64 exactly as the definition
+    // `(|a − b|² as f64) ≤ range²` does. Clamp so the arithmetic stays in i64; the clamped
+    // range still covers the whole grid.
     let r = range_cells.min(f64::from(geom.width().max(geom.height())) * 2.0);
     let r2 = r * r;
-    let max_row = r.floor() as i64;
+    let mut max_row = r as i64;
+    while max_row > 0 && ((max_row * max_row) as f64) > r2 {
+        max_row -= 1;
+    }
+    while (((max_row + 1) * (max_row + 1)) as f64) <= r2 {
+        max_row += 1;
+    }
     if max_row == 0 {
         return;
     }
+    scratch.rows.clear();
+    let (w, h) = (i64::from(geom.width()), i64::from(geom.height()));
+    let (ox, oy) = (i64::from(origin.x), i64::from(origin.y));
+    let room = |pos: i64, sign: i32, len: i64| if sign > 0 { len - 1 - pos } else { pos };
     for &(swap, major, minor) in &OCTANTS {
-        let to_cell = |d: i64, c: i64| -> Cell {
-            let (d, c) = (d as i32, c as i32);
-            if swap {
-                Cell::new(origin.x + minor * c, origin.y + major * d)
-            } else {
-                Cell::new(origin.x + major * d, origin.y + minor * c)
-            }
+        let (major_room, minor_room, major_stride, minor_stride) = if swap {
+            (room(oy, major, h), room(ox, minor, w), i64::from(major) * w, i64::from(minor))
+        } else {
+            (room(ox, major, w), room(oy, minor, h), i64::from(major), i64::from(minor) * w)
         };
-        scan_octant(max_row, r2, &to_cell, &blocked, scratch, |d, c| {
-            // Each axis and diagonal cell lies in two octants; emit it from one only.
-            if (c == 0 && minor < 0) || (c == d && swap) {
-                return;
-            }
-            let cell = to_cell(d, c);
-            if geom.contains(cell) {
-                visit(cell);
-            }
-        });
+        let oct = Octant {
+            origin_idx: origin_idx as i64,
+            major_stride,
+            minor_stride,
+            major_room,
+            minor_room,
+            first_emit: i64::from(minor < 0),
+            diag_emit_gap: i64::from(swap),
+        };
+        scan_octant(&oct, max_row.min(major_room), r2, &blocked, scratch, &mut visit);
     }
 }
 
-/// Scans one octant; `emit(d, c)` receives each visible octant cell (`1 ≤ d`, `0 ≤ c ≤ d`).
+/// `(c_vis, c_blk)` of row `d` (see [`FovScratch::rows`]), for `r2 = range²` and
+/// `rb2 = (range + 1)²`. Square roots of non-negative numbers are truncated with `as`, which
+/// is their floor (and, unlike `f64::floor`, never a library call).
+fn row_limits(d: i64, r2: f64, rb2: f64) -> (i64, i64) {
+    let d2 = d * d;
+    let mut c_vis = -1;
+    if (d2 as f64) <= r2 {
+        c_vis = (r2 - d2 as f64).sqrt() as i64;
+        // Correct the rounding of the square root so that the test is the definition's.
+        while c_vis >= 0 && ((d2 + c_vis * c_vis) as f64) > r2 {
+            c_vis -= 1;
+        }
+        while ((d2 + (c_vis + 1) * (c_vis + 1)) as f64) <= r2 {
+            c_vis += 1;
+        }
+    }
+    // Squares whose centre lies beyond range + 1 cannot touch a segment that ends in range.
+    let c_blk = if (d2 as f64) <= rb2 { (rb2 - d2 as f64).sqrt() as i64 } else { -1 };
+    (c_vis, c_blk.max(c_vis))
+}
+
+/// Scans rows `1..=last_row` of one octant, calling `visit` on each visible cell it owns.
 fn scan_octant(
-    max_row: i64,
+    oct: &Octant,
+    last_row: i64,
     r2: f64,
-    to_cell: &impl Fn(i64, i64) -> Cell,
-    blocked: &impl Fn(Cell) -> bool,
+    blocked: &impl Fn(usize) -> bool,
     scratch: &mut FovScratch,
-    mut emit: impl FnMut(i64, i64),
+    visit: &mut impl FnMut(usize),
 ) {
-    let FovScratch { open, next, shadows } = scratch;
+    let FovScratch { open, next, runs, rows } = scratch;
     open.clear();
     // The origin's minor-axis neighbour (0, 1) touches only the diagonal ray, at the corner
-    // it shares with the origin; a wall there hides the whole diagonal.
-    let diagonal_open = !blocked(to_cell(0, 1));
+    // it shares with the origin; a wall there (or the grid edge) hides the whole diagonal.
+    let diagonal_open = oct.minor_room >= 1 && !blocked(oct.idx(0, 1));
     open.push(Interval { lo: Slope::ZERO, lo_incl: true, hi: Slope::ONE, hi_incl: diagonal_open });
-    // Squares whose centre lies beyond range + 1 cannot touch a segment that ends in range.
     let rb = r2.sqrt() + 1.0;
     let rb2 = rb * rb;
-    for d in 1..=max_row {
+    for d in 1..=last_row {
         if open.is_empty() {
             break;
         }
-        let d2 = (d * d) as f64;
-        let c_vis = if d2 <= r2 { (r2 - d2).sqrt().floor() as i64 } else { -1 };
-        let c_blk = if d2 <= rb2 { (rb2 - d2).sqrt().floor() as i64 } else { -1 };
-        shadows.clear();
+        if rows.len() <= d as usize {
+            // Rows are filled in order, and every octant starts at row 1.
+            rows.resize(d as usize, (0, 0));
+            rows.push(row_limits(d, r2, rb2));
+        }
+        let (c_vis, c_exam_max) = rows[d as usize];
+        let c_emit_max = c_vis.min(d - oct.diag_emit_gap).min(oct.minor_room);
+        let row_base = oct.origin_idx + d * oct.major_stride;
+        runs.clear();
         let mut last_examined = -1i64;
         for iv in open.iter() {
-            let mut c_end = iv.hi.ceil_mul(d);
-            // The square just past the diagonal, (d, d+1), touches the diagonal ray.
+            let (lo_floor, lo_ceil) = iv.lo.floor_ceil_mul(d);
+            let (hi_floor, hi_ceil) = iv.hi.floor_ceil_mul(d);
+            // Columns whose squares can touch the interval's rays, not yet examined. The
+            // square just past the diagonal, (d, d+1), touches the diagonal ray.
+            let mut e_hi = hi_ceil;
             if iv.hi_incl && iv.hi.cmp(Slope::ONE) == Ordering::Equal {
-                c_end = c_end.max(d + 1);
+                e_hi = e_hi.max(d + 1);
             }
-            let c_start = iv.lo.floor_mul(d).max(last_examined + 1).max(0);
-            let c_end = c_end.min(c_blk.max(c_vis));
-            for c in c_start..=c_end {
-                let cell_blocks = blocked(to_cell(d, c));
-                if c <= d && c <= c_vis && iv.contains(c, d) {
-                    // The diagonal ray also grazes the corner of (d, d−1) in its own row.
-                    let grazed = c == d && blocked(to_cell(d, d - 1));
-                    if !grazed {
-                        emit(d, c);
+            let e_hi = e_hi.min(c_exam_max);
+            let e_lo = lo_floor.max(last_examined + 1);
+            // Columns whose centre slope `c / d` lies in the interval.
+            let v_lo = if iv.lo_incl { lo_ceil } else { lo_floor + 1 }.max(oct.first_emit);
+            let v_hi = if iv.hi_incl { hi_floor } else { hi_ceil - 1 }.min(c_emit_max);
+            let in_hi = e_hi.min(oct.minor_room);
+            // Three stretches: examined only, examined and visible, examined only. The
+            // visible stretch lies inside the examined columns (see the module docs), but a
+            // previous interval may have examined its first columns already.
+            let v_lo = v_lo.max(e_lo);
+            let v_hi = v_hi.min(in_hi);
+            let scan = |runs: &mut Vec<(i64, i64)>, from: i64, to: i64| {
+                for c in from..=to {
+                    if blocked((row_base + c * oct.minor_stride) as usize) {
+                        push_run(runs, c, c);
                     }
                 }
-                if cell_blocks {
-                    shadows.push((
-                        Slope { num: 2 * c - 1, den: 2 * d + 1 },
-                        Slope { num: 2 * c + 1, den: 2 * d - 1 },
-                    ));
+            };
+            if v_lo > v_hi {
+                scan(runs, e_lo, in_hi);
+            } else {
+                scan(runs, e_lo, v_lo - 1);
+                // The diagonal ray also grazes the corner of (d, d−1) in its own row.
+                let last_vis =
+                    if v_hi == d && blocked(oct.idx(d, d - 1)) { v_hi - 1 } else { v_hi };
+                for c in v_lo..=v_hi {
+                    let i = (row_base + c * oct.minor_stride) as usize;
+                    if c <= last_vis {
+                        visit(i);
+                    }
+                    if blocked(i) {
+                        push_run(runs, c, c);
+                    }
                 }
+                scan(runs, v_hi + 1, in_hi);
             }
-            last_examined = last_examined.max(c_end);
-        }
-        if shadows.is_empty() {
-            continue;
-        }
-        // Remove this row's shadows from the open set. Both lists are sorted by slope, so a
-        // merge-like sweep would do; the lists are short, so a plain loop is clearer.
-        for &(bl, bh) in shadows.iter() {
-            next.clear();
-            for iv in open.iter() {
-                subtract(*iv, bl, bh, next);
+            // Columns beyond the grid edge block, as one run.
+            if e_hi > oct.minor_room {
+                push_run(runs, e_lo.max(oct.minor_room + 1), e_hi);
             }
-            std::mem::swap(open, next);
+            last_examined = last_examined.max(e_hi);
+        }
+        if !runs.is_empty() {
+            subtract_runs(open, next, runs, d);
         }
     }
 }
 
-/// Pushes what is left of `iv` after removing the closed interval `[bl, bh]`.
+/// Appends the blocking columns `first..=last`, merging with the previous run when adjacent.
 #[inline]
-fn subtract(iv: Interval, bl: Slope, bh: Slope, out: &mut Vec<Interval>) {
-    // Disjoint when the shadow ends before the interval starts or starts after it ends.
-    let ends_before = match bh.cmp(iv.lo) {
-        Ordering::Less => true,
-        Ordering::Equal => !iv.lo_incl,
-        Ordering::Greater => false,
+fn push_run(runs: &mut Vec<(i64, i64)>, first: i64, last: i64) {
+    match runs.last_mut() {
+        Some(prev) if prev.1 + 1 >= first => prev.1 = prev.1.max(last),
+        _ => runs.push((first, last)),
+    }
+}
+
+/// Removes the shadows of row `d`'s blocking runs from `open`. A run of columns `a..=b`
+/// shadows the closed slope interval `[(2a−1)/(2d+1), (2b+1)/(2d−1)]`, the union of its
+/// squares' shadows (adjacent squares' shadows overlap). Both lists are sorted and the
+/// shadows' ends increase with their starts, so one merging sweep does it.
+fn subtract_runs(open: &mut Vec<Interval>, next: &mut Vec<Interval>, runs: &[(i64, i64)], d: i64) {
+    let shadow = |&(a, b): &(i64, i64)| {
+        (Slope { num: 2 * a - 1, den: 2 * d + 1 }, Slope { num: 2 * b + 1, den: 2 * d - 1 })
     };
-    let starts_after = match bl.cmp(iv.hi) {
-        Ordering::Greater => true,
-        Ordering::Equal => !iv.hi_incl,
-        Ordering::Less => false,
-    };
-    if ends_before || starts_after {
-        out.push(iv);
-        return;
+    next.clear();
+    let mut j = 0;
+    for iv in open.iter() {
+        // Skip shadows that end before this interval starts; they end before every later
+        // interval too.
+        while j < runs.len() {
+            let (_, bh) = shadow(&runs[j]);
+            let ends_before = match bh.cmp(iv.lo) {
+                Ordering::Less => true,
+                Ordering::Equal => !iv.lo_incl,
+                Ordering::Greater => false,
+            };
+            if !ends_before {
+                break;
+            }
+            j += 1;
+        }
+        let mut piece = Some(*iv);
+        for run in &runs[j..] {
+            let Some(p) = piece else { break };
+            let (bl, bh) = shadow(run);
+            let starts_after = match bl.cmp(p.hi) {
+                Ordering::Greater => true,
+                Ordering::Equal => !p.hi_incl,
+                Ordering::Less => false,
+            };
+            if starts_after {
+                break;
+            }
+            if p.lo.cmp(bl) == Ordering::Less {
+                next.push(Interval { lo: p.lo, lo_incl: p.lo_incl, hi: bl, hi_incl: false });
+            }
+            piece = (bh.cmp(p.hi) == Ordering::Less).then_some(Interval {
+                lo: bh,
+                lo_incl: false,
+                hi: p.hi,
+                hi_incl: p.hi_incl,
+            });
+        }
+        if let Some(p) = piece {
+            next.push(p);
+        }
     }
-    if iv.lo.cmp(bl) == Ordering::Less {
-        out.push(Interval { lo: iv.lo, lo_incl: iv.lo_incl, hi: bl, hi_incl: false });
-    }
-    if bh.cmp(iv.hi) == Ordering::Less {
-        out.push(Interval { lo: bh, lo_incl: false, hi: iv.hi, hi_incl: iv.hi_incl });
-    }
+    std::mem::swap(open, next);
 }
 
 #[cfg(test)]
@@ -331,5 +466,50 @@ mod tests {
             let origin = Cell::new((ox % w) as i32, (oy % h) as i32);
             prop_assert_eq!(visible(w, h, &walls, origin, range), brute(w, h, &walls, origin, range));
         }
+
+        /// Street-like maps: a few random wall rectangles (long sight lines, straight wall
+        /// faces, many runs of blocking cells in a row) on grids up to 64 x 64, with ranges
+        /// that are square roots of integers, so lattice points sit exactly on the rim.
+        #[test]
+        fn shadowcasting_equals_brute_force_on_blocky_maps(
+            w in 1u32..64, h in 1u32..64,
+            rects in proptest::collection::vec((0u32..64, 0u32..64, 1u32..12, 1u32..12), 0..14),
+            ox in 0u32..64, oy in 0u32..64,
+            range2 in 0u32..5000, fractional in any::<bool>(),
+        ) {
+            let mut walls = vec![false; (w * h) as usize];
+            for &(x0, y0, rw, rh) in &rects {
+                for y in y0..(y0 + rh).min(h) {
+                    for x in x0..(x0 + rw).min(w) {
+                        walls[(y * w + x) as usize] = true;
+                    }
+                }
+            }
+            let origin = Cell::new((ox % w) as i32, (oy % h) as i32);
+            let range = f64::from(range2).sqrt() + if fractional { 0.37 } else { 0.0 };
+            prop_assert_eq!(visible(w, h, &walls, origin, range), brute(w, h, &walls, origin, range));
+        }
+    }
+
+    #[test]
+    fn index_entry_point_matches_the_cell_one() {
+        let (w, h) = (13u32, 9u32);
+        let walls: Vec<bool> = (0..w * h).map(|i| i % 7 == 3 || i % 11 == 5).collect();
+        let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
+        let origin = Cell::new(6, 4);
+        let mut by_idx = BTreeSet::new();
+        for_each_visible_idx(
+            origin,
+            9.5,
+            &geom,
+            |i| walls[i],
+            &mut FovScratch::new(),
+            |i| {
+                assert!(by_idx.insert(geom.cell(i)), "cell {i} visited twice");
+            },
+        );
+        assert!(!walls[geom.idx(origin)]);
+        assert_eq!(by_idx, visible(w, h, &walls, origin, 9.5));
+        assert_eq!(by_idx, brute(w, h, &walls, origin, 9.5));
     }
 }
