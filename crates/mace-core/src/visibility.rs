@@ -45,31 +45,79 @@ struct Slope {
 }
 
 impl Slope {
-    const ZERO: Slope = Slope { num: 0, den: 1 };
-    const ONE: Slope = Slope { num: 1, den: 1 };
-
     #[inline]
     fn cmp(self, other: Slope) -> Ordering {
         (self.num * other.den).cmp(&(other.num * self.den))
     }
+}
 
-    /// `(⌊self · d⌋, ⌈self · d⌉)` for a non-negative slope and `d ≥ 0`, with one division.
+/// One end of an open interval: a slope `s` in `[0, 1]` and, for the current row `d`, the
+/// quotient and remainder of `s.num · d` by `s.den`, so that `⌊s·d⌋ = q` and
+/// `⌈s·d⌉ = q + (r ≠ 0)`. Stepping to the next row adds `s.num ≤ s.den` to the remainder, so
+/// the scan does no division.
+#[derive(Clone, Copy, Debug)]
+struct End {
+    s: Slope,
+    q: i64,
+    r: i64,
+}
+
+impl End {
+    /// An end at row 0.
+    const fn at_row_0(num: i64, den: i64) -> End {
+        End { s: Slope { num, den }, q: 0, r: 0 }
+    }
+
+    /// Steps from row `d` to row `d + 1`.
     #[inline]
-    fn floor_ceil_mul(self, d: i64) -> (i64, i64) {
-        debug_assert!(self.num >= 0 && d >= 0);
-        let p = self.num * d;
-        let q = p / self.den;
-        (q, q + i64::from(q * self.den != p))
+    fn advance(&mut self) {
+        debug_assert!(0 <= self.s.num && self.s.num <= self.s.den);
+        self.r += self.s.num;
+        if self.r >= self.s.den {
+            self.r -= self.s.den;
+            self.q += 1;
+        }
+    }
+
+    #[inline]
+    fn floor(self) -> i64 {
+        self.q
+    }
+
+    #[inline]
+    fn ceil(self) -> i64 {
+        self.q + i64::from(self.r != 0)
+    }
+
+    /// The start `(2a−1)/(2d+1)` of the shadow of a run starting at column `1 ≤ a ≤ d+1`,
+    /// at row `d`: `(2a−1)·d = (a−1)(2d+1) + (d+1−a)`.
+    #[inline]
+    fn shadow_start(a: i64, d: i64) -> End {
+        debug_assert!(1 <= a && a <= d + 1);
+        End { s: Slope { num: 2 * a - 1, den: 2 * d + 1 }, q: a - 1, r: d + 1 - a }
+    }
+
+    /// The end `(2b+1)/(2d−1)` of the shadow of a run ending at column `0 ≤ b ≤ d+1`, at
+    /// row `d`: `(2b+1)·d = b(2d−1) + (b+d)`, and `b + d` is below three times `2d−1`.
+    #[inline]
+    fn shadow_end(b: i64, d: i64) -> End {
+        let den = 2 * d - 1;
+        let (mut q, mut r) = (b, b + d);
+        while r >= den {
+            r -= den;
+            q += 1;
+        }
+        End { s: Slope { num: 2 * b + 1, den }, q, r }
     }
 }
 
-/// An interval of slopes that no blocking square has touched yet. Both ends are
-/// non-negative: the initial interval starts at 0 and every later one is a piece of it.
+/// An interval of slopes that no blocking square has touched yet. Both ends lie in
+/// `[0, 1]`: the initial interval is `[0, 1]` and every later one is a piece of it.
 #[derive(Clone, Copy, Debug)]
 struct Interval {
-    lo: Slope,
+    lo: End,
     lo_incl: bool,
-    hi: Slope,
+    hi: End,
     hi_incl: bool,
 }
 
@@ -82,8 +130,8 @@ pub struct FovScratch {
     /// Runs `(first, last)` of adjacent blocking columns in the current row, ascending.
     runs: Vec<(i64, i64)>,
     /// Per row `d` of the current call: `(c_vis, c_blk)`, the last column within range and
-    /// the last column whose square can still touch a segment that ends within range.
-    /// Filled lazily, since most octants end long before the range does.
+    /// the last column whose square can still touch a segment that ends within range
+    /// (`c_blk ≥ c_vis`). Filled lazily, since most octants end long before the range does.
     rows: Vec<(i64, i64)>,
 }
 
@@ -192,7 +240,14 @@ pub fn for_each_visible_idx(
     if max_row == 0 {
         return;
     }
+    // Row 0 of the rim: the range itself, and the range + 1 (stepped down to the integer).
+    let rb2 = (r + 1.0) * (r + 1.0);
+    let mut c_blk0 = r as i64 + 2;
+    while ((c_blk0 * c_blk0) as f64) > rb2 {
+        c_blk0 -= 1;
+    }
     scratch.rows.clear();
+    scratch.rows.push((max_row, c_blk0));
     let (w, h) = (i64::from(geom.width()), i64::from(geom.height()));
     let (ox, oy) = (i64::from(origin.x), i64::from(origin.y));
     let room = |pos: i64, sign: i32, len: i64| if sign > 0 { len - 1 - pos } else { pos };
@@ -211,36 +266,34 @@ pub fn for_each_visible_idx(
             first_emit: i64::from(minor < 0),
             diag_emit_gap: i64::from(swap),
         };
-        scan_octant(&oct, max_row.min(major_room), r2, &blocked, scratch, &mut visit);
+        scan_octant(&oct, max_row.min(major_room), (r2, rb2), &blocked, scratch, &mut visit);
     }
 }
 
-/// `(c_vis, c_blk)` of row `d` (see [`FovScratch::rows`]), for `r2 = range²` and
-/// `rb2 = (range + 1)²`. Square roots of non-negative numbers are truncated with `as`, which
-/// is their floor (and, unlike `f64::floor`, never a library call).
-fn row_limits(d: i64, r2: f64, rb2: f64) -> (i64, i64) {
+/// Extends `rows` (see [`FovScratch::rows`]) by row `d = rows.len()`, for `r2 = range²` and
+/// `rb2 = (range + 1)²`. Both limits shrink as `d` grows, so they are found by stepping
+/// down from the previous row's: `O(range)` steps for all rows together and no square root.
+/// The tests are on exact integers converted to f64, like the definition's.
+#[inline]
+fn push_row_limits(rows: &mut Vec<(i64, i64)>, r2: f64, rb2: f64) {
+    let d = rows.len() as i64;
+    let (mut c_vis, mut c_blk) = rows.last().copied().unwrap_or((-1, -1));
     let d2 = d * d;
-    let mut c_vis = -1;
-    if (d2 as f64) <= r2 {
-        c_vis = (r2 - d2 as f64).sqrt() as i64;
-        // Correct the rounding of the square root so that the test is the definition's.
-        while c_vis >= 0 && ((d2 + c_vis * c_vis) as f64) > r2 {
-            c_vis -= 1;
-        }
-        while ((d2 + (c_vis + 1) * (c_vis + 1)) as f64) <= r2 {
-            c_vis += 1;
-        }
+    while c_vis >= 0 && ((d2 + c_vis * c_vis) as f64) > r2 {
+        c_vis -= 1;
     }
     // Squares whose centre lies beyond range + 1 cannot touch a segment that ends in range.
-    let c_blk = if (d2 as f64) <= rb2 { (rb2 - d2 as f64).sqrt() as i64 } else { -1 };
-    (c_vis, c_blk.max(c_vis))
+    while c_blk >= 0 && ((d2 + c_blk * c_blk) as f64) > rb2 {
+        c_blk -= 1;
+    }
+    rows.push((c_vis, c_blk));
 }
 
 /// Scans rows `1..=last_row` of one octant, calling `visit` on each visible cell it owns.
 fn scan_octant(
     oct: &Octant,
     last_row: i64,
-    r2: f64,
+    (r2, rb2): (f64, f64),
     blocked: &impl Fn(usize) -> bool,
     scratch: &mut FovScratch,
     visit: &mut impl FnMut(usize),
@@ -250,30 +303,34 @@ fn scan_octant(
     // The origin's minor-axis neighbour (0, 1) touches only the diagonal ray, at the corner
     // it shares with the origin; a wall there (or the grid edge) hides the whole diagonal.
     let diagonal_open = oct.minor_room >= 1 && !blocked(oct.idx(0, 1));
-    open.push(Interval { lo: Slope::ZERO, lo_incl: true, hi: Slope::ONE, hi_incl: diagonal_open });
-    let rb = r2.sqrt() + 1.0;
-    let rb2 = rb * rb;
-    for d in 1..=last_row {
+    open.push(Interval {
+        lo: End::at_row_0(0, 1),
+        lo_incl: true,
+        hi: End::at_row_0(1, 1),
+        hi_incl: diagonal_open,
+    });
+    for d in 1..last_row + 1 {
         if open.is_empty() {
             break;
         }
         if rows.len() <= d as usize {
             // Rows are filled in order, and every octant starts at row 1.
-            rows.resize(d as usize, (0, 0));
-            rows.push(row_limits(d, r2, rb2));
+            push_row_limits(rows, r2, rb2);
         }
         let (c_vis, c_exam_max) = rows[d as usize];
         let c_emit_max = c_vis.min(d - oct.diag_emit_gap).min(oct.minor_room);
         let row_base = oct.origin_idx + d * oct.major_stride;
         runs.clear();
         let mut last_examined = -1i64;
-        for iv in open.iter() {
-            let (lo_floor, lo_ceil) = iv.lo.floor_ceil_mul(d);
-            let (hi_floor, hi_ceil) = iv.hi.floor_ceil_mul(d);
+        for iv in open.iter_mut() {
+            iv.lo.advance();
+            iv.hi.advance();
+            let (lo_floor, lo_ceil) = (iv.lo.floor(), iv.lo.ceil());
+            let (hi_floor, hi_ceil) = (iv.hi.floor(), iv.hi.ceil());
             // Columns whose squares can touch the interval's rays, not yet examined. The
             // square just past the diagonal, (d, d+1), touches the diagonal ray.
             let mut e_hi = hi_ceil;
-            if iv.hi_incl && iv.hi.cmp(Slope::ONE) == Ordering::Equal {
+            if iv.hi_incl && iv.hi.s.num == iv.hi.s.den {
                 e_hi = e_hi.max(d + 1);
             }
             let e_hi = e_hi.min(c_exam_max);
@@ -288,7 +345,7 @@ fn scan_octant(
             let v_lo = v_lo.max(e_lo);
             let v_hi = v_hi.min(in_hi);
             let scan = |runs: &mut Vec<(i64, i64)>, from: i64, to: i64| {
-                for c in from..=to {
+                for c in from..to + 1 {
                     if blocked((row_base + c * oct.minor_stride) as usize) {
                         push_run(runs, c, c);
                     }
@@ -301,7 +358,7 @@ fn scan_octant(
                 // The diagonal ray also grazes the corner of (d, d−1) in its own row.
                 let last_vis =
                     if v_hi == d && blocked(oct.idx(d, d - 1)) { v_hi - 1 } else { v_hi };
-                for c in v_lo..=v_hi {
+                for c in v_lo..v_hi + 1 {
                     let i = (row_base + c * oct.minor_stride) as usize;
                     if c <= last_vis {
                         visit(i);
@@ -338,17 +395,14 @@ fn push_run(runs: &mut Vec<(i64, i64)>, first: i64, last: i64) {
 /// squares' shadows (adjacent squares' shadows overlap). Both lists are sorted and the
 /// shadows' ends increase with their starts, so one merging sweep does it.
 fn subtract_runs(open: &mut Vec<Interval>, next: &mut Vec<Interval>, runs: &[(i64, i64)], d: i64) {
-    let shadow = |&(a, b): &(i64, i64)| {
-        (Slope { num: 2 * a - 1, den: 2 * d + 1 }, Slope { num: 2 * b + 1, den: 2 * d - 1 })
-    };
     next.clear();
     let mut j = 0;
     for iv in open.iter() {
         // Skip shadows that end before this interval starts; they end before every later
         // interval too.
         while j < runs.len() {
-            let (_, bh) = shadow(&runs[j]);
-            let ends_before = match bh.cmp(iv.lo) {
+            let bh = Slope { num: 2 * runs[j].1 + 1, den: 2 * d - 1 };
+            let ends_before = match bh.cmp(iv.lo.s) {
                 Ordering::Less => true,
                 Ordering::Equal => !iv.lo_incl,
                 Ordering::Greater => false,
@@ -359,10 +413,10 @@ fn subtract_runs(open: &mut Vec<Interval>, next: &mut Vec<Interval>, runs: &[(i6
             j += 1;
         }
         let mut piece = Some(*iv);
-        for run in &runs[j..] {
+        for &(a, b) in &runs[j..] {
             let Some(p) = piece else { break };
-            let (bl, bh) = shadow(run);
-            let starts_after = match bl.cmp(p.hi) {
+            let bl = Slope { num: 2 * a - 1, den: 2 * d + 1 };
+            let starts_after = match bl.cmp(p.hi.s) {
                 Ordering::Greater => true,
                 Ordering::Equal => !p.hi_incl,
                 Ordering::Less => false,
@@ -370,11 +424,18 @@ fn subtract_runs(open: &mut Vec<Interval>, next: &mut Vec<Interval>, runs: &[(i6
             if starts_after {
                 break;
             }
-            if p.lo.cmp(bl) == Ordering::Less {
-                next.push(Interval { lo: p.lo, lo_incl: p.lo_incl, hi: bl, hi_incl: false });
+            // A piece below the shadow needs `bl > p.lo ≥ 0`, so `a ≥ 1`.
+            if p.lo.s.cmp(bl) == Ordering::Less {
+                next.push(Interval {
+                    lo: p.lo,
+                    lo_incl: p.lo_incl,
+                    hi: End::shadow_start(a, d),
+                    hi_incl: false,
+                });
             }
-            piece = (bh.cmp(p.hi) == Ordering::Less).then_some(Interval {
-                lo: bh,
+            let bh = Slope { num: 2 * b + 1, den: 2 * d - 1 };
+            piece = (bh.cmp(p.hi.s) == Ordering::Less).then(|| Interval {
+                lo: End::shadow_end(b, d),
                 lo_incl: false,
                 hi: p.hi,
                 hi_incl: p.hi_incl,
