@@ -29,6 +29,9 @@ pub fn sense(
     debug_assert_eq!(truth.geometry(), belief.geometry());
     let geom = *truth.geometry();
     let truth_cells = truth.cells();
+    // Work on the slices, so that the compiler need not reload the belief's buffer pointer
+    // after every store into it.
+    let belief_cells = belief.cells_mut();
     let mut n_new = 0;
     for_each_visible_idx(
         pos,
@@ -37,9 +40,9 @@ pub fn sense(
         |i| truth_cells[i] == Truth::Occupied,
         scratch,
         |i| {
-            if belief.at(i) == Belief::Unknown {
+            if belief_cells[i] == Belief::Unknown {
                 let state = Belief::from(truth_cells[i]);
-                belief.set(i, state);
+                belief_cells[i] = state;
                 n_new += 1;
                 on_new(i, state);
             }

@@ -344,30 +344,21 @@ fn scan_octant(
             // previous interval may have examined its first columns already.
             let v_lo = v_lo.max(e_lo);
             let v_hi = v_hi.min(in_hi);
-            let scan = |runs: &mut Vec<(i64, i64)>, from: i64, to: i64| {
-                for c in from..to + 1 {
-                    if blocked((row_base + c * oct.minor_stride) as usize) {
-                        push_run(runs, c, c);
-                    }
-                }
-            };
-            if v_lo > v_hi {
-                scan(runs, e_lo, in_hi);
+            // The diagonal ray also grazes the corner of (d, d−1) in its own row.
+            let v_hi = if v_hi == d && v_lo <= v_hi && blocked(oct.idx(d, d - 1)) {
+                v_hi - 1
             } else {
-                scan(runs, e_lo, v_lo - 1);
-                // The diagonal ray also grazes the corner of (d, d−1) in its own row.
-                let last_vis =
-                    if v_hi == d && blocked(oct.idx(d, d - 1)) { v_hi - 1 } else { v_hi };
-                for c in v_lo..v_hi + 1 {
-                    let i = (row_base + c * oct.minor_stride) as usize;
-                    if c <= last_vis {
-                        visit(i);
-                    }
-                    if blocked(i) {
-                        push_run(runs, c, c);
-                    }
+                v_hi
+            };
+            let mut i = row_base + e_lo * oct.minor_stride;
+            for c in e_lo..in_hi + 1 {
+                if c >= v_lo && c <= v_hi {
+                    visit(i as usize);
                 }
-                scan(runs, v_hi + 1, in_hi);
+                if blocked(i as usize) {
+                    push_run(runs, c, c);
+                }
+                i += oct.minor_stride;
             }
             // Columns beyond the grid edge block, as one run.
             if e_hi > oct.minor_room {
