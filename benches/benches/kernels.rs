@@ -1,9 +1,11 @@
 //! Criterion benches of the per-step kernels on the shipped `urban` map (600 x 500 cells,
 //! 1 m per cell): the LiDAR sensor (`sense`, 200 m) into an empty belief and into one that
 //! already knows the surroundings, the information-gain ray cast (60 m) on a half-known
-//! belief, the integer distance field (`DistanceField::compute`) over every free cell and,
-//! for comparison, the exact f64 Dijkstra of `paths`. The map is generated in memory, so the
-//! bench reads no file.
+//! belief, the integer distance field (`DistanceField::compute`) over every free cell, for
+//! comparison the exact f64 Dijkstra of `paths`, and the field's incremental update
+//! (`DistanceField::add_passable`) after a LiDAR scan reveals part of the unknown half of a
+//! belief, next to recomputing that field. The map is generated in memory, so the bench
+//! reads no file.
 //!
 //! Run: `cargo bench -p mace-benches --bench kernels` (about a minute).
 
@@ -28,6 +30,12 @@ fn nearest_free(truth: &TruthGrid, target: Cell, keep: impl Fn(Cell) -> bool) ->
         .filter(|&c| truth.is_free(c) && keep(c))
         .min_by_key(|&c| c.dist2_cells(target))
         .expect("the urban map has free cells")
+}
+
+/// The planner's passability on a belief: believed free.
+fn belief_free(belief: &BeliefGrid) -> impl Fn(usize) -> bool + '_ {
+    let cells = belief.cells();
+    move |i| cells[i] == Belief::Free
 }
 
 /// The belief of a robot that knows the west half of the map (columns `< width / 2`) exactly
@@ -96,6 +104,37 @@ fn bench_kernels(c: &mut Criterion) {
         gain_points.len(),
     );
 
+    // The update: a field over the believed-free cells of the half-known belief, from a
+    // street in the known half; then a scan from the boundary point that sees farthest into
+    // the unknown half (ties: the northernmost) reveals cells there. The scan's journal, free and
+    // occupied cells alike, is what the update is given, as in the simulation.
+    let field_source = nearest_free(&truth, Cell::new(half / 2, centre.y), |c| c.x < half);
+    let mut half_field = DistanceField::new(&geom);
+    half_field.compute(belief_free(&half_known), &[field_source], None);
+    let reveal = |p: Cell, fov: &mut FovScratch| {
+        let mut revealed = half_known.clone();
+        let mut journal: Vec<u32> = Vec::new();
+        sense(&truth, &mut revealed, p, LIDAR_RANGE_CELLS, fov, |i, _| journal.push(i as u32));
+        (revealed, journal)
+    };
+    let scan_at = *gain_points
+        .iter()
+        .max_by_key(|&&p| (reveal(p, &mut fov).1.len(), std::cmp::Reverse(p.y)))
+        .expect("16 gain points");
+    let (revealed, journal) = reveal(scan_at, &mut fov);
+    let mut updated = half_field.clone();
+    updated.add_passable(belief_free(&revealed), &journal);
+    let changed = (0..geom.len()).filter(|&i| updated.units(i) != half_field.units(i)).count();
+    eprintln!(
+        "kernels bench: update after a scan from ({}, {}) revealing {} cells: {} of {} field \
+         cells change",
+        scan_at.x,
+        scan_at.y,
+        journal.len(),
+        changed,
+        updated.reached().count(),
+    );
+
     let mut group = c.benchmark_group("kernels");
     group
         .sample_size(20)
@@ -148,6 +187,16 @@ fn bench_kernels(c: &mut Criterion) {
     let mut exact = PathScratch::new(&geom);
     group.bench_function("paths_dijkstra_all_free", |b| {
         b.iter(|| dijkstra(&geom, free, black_box(street), None, &mut exact))
+    });
+    group.bench_function("distance_field_add_passable_after_scan", |b| {
+        b.iter_batched_ref(
+            || half_field.clone(),
+            |f| f.add_passable(belief_free(&revealed), black_box(&journal)),
+            BatchSize::LargeInput,
+        )
+    });
+    group.bench_function("distance_field_recompute_after_scan", |b| {
+        b.iter(|| field.compute(belief_free(&revealed), black_box(&[field_source]), None))
     });
     group.finish();
 }
