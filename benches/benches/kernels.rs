@@ -106,8 +106,8 @@ fn bench_kernels(c: &mut Criterion) {
 
     // The update: a field over the believed-free cells of the half-known belief, from a
     // street in the known half; then a scan from the boundary point that sees farthest into
-    // the unknown half (ties: the northernmost) reveals cells there. The scan's journal, free and
-    // occupied cells alike, is what the update is given, as in the simulation.
+    // the unknown half (ties: the northernmost) reveals cells there. The scan's journal,
+    // free and occupied cells alike, is what the update is given, as in the simulation.
     let field_source = nearest_free(&truth, Cell::new(half / 2, centre.y), |c| c.x < half);
     let mut half_field = DistanceField::new(&geom);
     half_field.compute(belief_free(&half_known), &[field_source], None);
