@@ -159,7 +159,7 @@ const OCTANTS: [(bool, i32, i32); 8] = [
 /// centre) that is in line of sight from it, `origin` included. `blocked` says which cells
 /// stop sight; it is asked only about cells inside the grid (those outside block).
 ///
-/// A convenience wrapper of [`for_each_visible_idx`], which is faster when the caller can
+/// The same scan as [`for_each_visible_idx`], which is a little faster when the caller can
 /// answer on flat indices.
 ///
 /// # Complexity
@@ -172,20 +172,17 @@ pub fn for_each_visible(
     scratch: &mut FovScratch,
     mut visit: impl FnMut(Cell),
 ) {
-    for_each_visible_idx(
-        origin,
-        range_cells,
-        geom,
-        |i| blocked(geom.cell(i)),
-        scratch,
-        |i| visit(geom.cell(i)),
-    );
+    scan(origin, range_cells, geom, |_, c| blocked(c), scratch, |_, c| visit(c));
 }
 
 /// Where an octant's cells lie in the flat grid, and how far it reaches inside it.
 #[derive(Clone, Copy, Debug)]
 struct Octant {
     origin_idx: i64,
+    origin: Cell,
+    /// Cell step of one row and of one column.
+    major_step: (i32, i32),
+    minor_step: (i32, i32),
     /// Flat-index step of one row (`d + 1`) and of one column (`c + 1`).
     major_stride: i64,
     minor_stride: i64,
@@ -199,6 +196,17 @@ struct Octant {
 }
 
 impl Octant {
+    /// The cell at octant coordinates `(d, c)`, inside the grid. When a caller does not use
+    /// it, the compiler drops the arithmetic.
+    #[inline]
+    fn cell(&self, d: i64, c: i64) -> Cell {
+        let (d, c) = (d as i32, c as i32);
+        Cell::new(
+            self.origin.x + self.major_step.0 * d + self.minor_step.0 * c,
+            self.origin.y + self.major_step.1 * d + self.minor_step.1 * c,
+        )
+    }
+
     #[inline]
     fn idx(&self, d: i64, c: i64) -> usize {
         debug_assert!(d <= self.major_room && c <= self.minor_room);
@@ -220,11 +228,24 @@ pub fn for_each_visible_idx(
     scratch: &mut FovScratch,
     mut visit: impl FnMut(usize),
 ) {
+    scan(origin, range_cells, geom, |i, _| blocked(i), scratch, |i, _| visit(i));
+}
+
+/// The scan behind both entry points: the predicate and the visitor get each cell as a flat
+/// index and as a [`Cell`], and use whichever they need.
+fn scan(
+    origin: Cell,
+    range_cells: f64,
+    geom: &GridGeometry,
+    blocked: impl Fn(usize, Cell) -> bool,
+    scratch: &mut FovScratch,
+    mut visit: impl FnMut(usize, Cell),
+) {
     if !geom.contains(origin) || range_cells.is_nan() || range_cells < 0.0 {
         return;
     }
     let origin_idx = geom.idx(origin);
-    visit(origin_idx);
+    visit(origin_idx, origin);
     // Range on integer offsets: d² + c² ≤ r2, evaluated in f64 exactly as the definition
     // `(|a − b|² as f64) ≤ range²` does. Clamp so the arithmetic stays in i64; the clamped
     // range still covers the whole grid.
@@ -257,8 +278,13 @@ pub fn for_each_visible_idx(
         } else {
             (room(ox, major, w), room(oy, minor, h), i64::from(major), i64::from(minor) * w)
         };
+        let (major_step, minor_step) =
+            if swap { ((0, major), (minor, 0)) } else { ((major, 0), (0, minor)) };
         let oct = Octant {
             origin_idx: origin_idx as i64,
+            origin,
+            major_step,
+            minor_step,
             major_stride,
             minor_stride,
             major_room,
@@ -294,15 +320,15 @@ fn scan_octant(
     oct: &Octant,
     last_row: i64,
     (r2, rb2): (f64, f64),
-    blocked: &impl Fn(usize) -> bool,
+    blocked: &impl Fn(usize, Cell) -> bool,
     scratch: &mut FovScratch,
-    visit: &mut impl FnMut(usize),
+    visit: &mut impl FnMut(usize, Cell),
 ) {
     let FovScratch { open, next, runs, rows } = scratch;
     open.clear();
     // The origin's minor-axis neighbour (0, 1) touches only the diagonal ray, at the corner
     // it shares with the origin; a wall there (or the grid edge) hides the whole diagonal.
-    let diagonal_open = oct.minor_room >= 1 && !blocked(oct.idx(0, 1));
+    let diagonal_open = oct.minor_room >= 1 && !blocked(oct.idx(0, 1), oct.cell(0, 1));
     open.push(Interval {
         lo: End::at_row_0(0, 1),
         lo_incl: true,
@@ -345,17 +371,19 @@ fn scan_octant(
             let v_lo = v_lo.max(e_lo);
             let v_hi = v_hi.min(in_hi);
             // The diagonal ray also grazes the corner of (d, d−1) in its own row.
-            let v_hi = if v_hi == d && v_lo <= v_hi && blocked(oct.idx(d, d - 1)) {
-                v_hi - 1
-            } else {
-                v_hi
-            };
+            let v_hi =
+                if v_hi == d && v_lo <= v_hi && blocked(oct.idx(d, d - 1), oct.cell(d, d - 1)) {
+                    v_hi - 1
+                } else {
+                    v_hi
+                };
             let mut i = row_base + e_lo * oct.minor_stride;
             for c in e_lo..in_hi + 1 {
+                let cell = oct.cell(d, c);
                 if c >= v_lo && c <= v_hi {
-                    visit(i as usize);
+                    visit(i as usize, cell);
                 }
-                if blocked(i as usize) {
+                if blocked(i as usize, cell) {
                     push_run(runs, c, c);
                 }
                 i += oct.minor_stride;
