@@ -17,15 +17,19 @@
 //! rationals, so there is no epsilon anywhere.
 //!
 //! **Speed.** Each surviving interval is turned into two integer column ranges per row (the
-//! columns to test for blocking, and the visible ones) with one division per end, so the
-//! per-cell work is one predicate call on a flat index and two integer compares. Cells are
-//! addressed by flat index with per-octant strides; the part of a row beyond the grid is
+//! columns to test for blocking, and the visible ones), so the per-cell work is one
+//! predicate call and two integer compares. The interval ends carry `⌊slope · d⌋` and its
+//! remainder from row to row, and the range rim of each row is stepped down from the
+//! previous row's and shared by the eight octants, so a scan does no division and no square
+//! root. Cells are addressed by flat index with per-octant strides (and, for the [`Cell`]
+//! entry point, by coordinates stepped alongside); the part of a row beyond the grid is
 //! clamped away (it is one blocking run, never visited), and rows beyond the grid end the
 //! scan. A run of adjacent blocking cells in a row casts one merged shadow, and the shadows
-//! are subtracted from the sorted open set in one merging sweep. The range rim of each row is
-//! computed once per call and shared by the eight octants. [`for_each_visible_idx`] is the
-//! fast entry point (predicate and visitor on flat indices); [`for_each_visible`] wraps it
-//! for callers that think in [`Cell`]s.
+//! are subtracted from the sorted open set in one merging sweep. [`for_each_visible_idx`]
+//! (predicate and visitor on flat indices) is the entry point for callers holding the cell
+//! slice; [`for_each_visible`] is the same scan for callers that think in [`Cell`]s. Both
+//! visit cells in the same order: origin first, then octant by octant, row by row, column
+//! by column.
 //!
 //! # Complexity
 //! Each row visits only the columns inside surviving intervals plus one column at each
