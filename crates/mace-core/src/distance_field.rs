@@ -165,8 +165,14 @@ impl DistanceField {
         sources: &[Cell],
         max_cells: Option<f64>,
     ) {
-        for &i in &self.touched {
-            self.dist[i as usize] = UNREACHED;
+        // Reset what the last computation touched; when that is a large part of the grid,
+        // one sequential fill is cheaper than as many scattered stores.
+        if self.touched.len() > self.dist.len() / 8 {
+            self.dist.fill(UNREACHED);
+        } else {
+            for &i in &self.touched {
+                self.dist[i as usize] = UNREACHED;
+            }
         }
         self.touched.clear();
         self.sources.clear();
