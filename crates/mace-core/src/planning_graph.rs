@@ -373,7 +373,8 @@ mod tests {
         assert_eq!(g.vertex_at(Cell::new(7, 2)), Some(1));
         assert_eq!(g.vertex_at(Cell::new(7, 3)), None);
         assert_eq!(g.nearest_vertex([8.0, 3.0]), Some(1));
-        assert_eq!(g.nearest_vertex_where([8.0, 3.0], |v| v != 1), Some(5));
+        // Without vertex 1, (12, 2) and (7, 7) are equally near: the lower id wins.
+        assert_eq!(g.nearest_vertex_where([8.0, 3.0], |v| v != 1), Some(2));
         assert!(g.component_labels().iter().all(|&l| l == 0));
         let mut d = Vec::new();
         g.move_distances(0, &mut d, &mut GraphScratch::default());
