@@ -651,8 +651,10 @@ mod tests {
         edges
     }
 
-    /// Independent reference: Moore–Penrose pseudo-inverse of the full Laplacian (SVD), and
-    /// for every edge the absolute current summed over all pairs `s < t` directly.
+    /// Independent reference: the Moore–Penrose pseudo-inverse of the full Laplacian of a
+    /// connected graph, `L⁺ = (L + J/n)⁻¹ − J/n` (`J` all ones; a direct inverse rather than
+    /// an SVD, which proved inaccurate on a random 7-node graph), and for every edge the
+    /// absolute current summed over all pairs `s < t` directly.
     fn naive_cfb(n: usize, edges: &[(usize, usize)]) -> Vec<f64> {
         let mut laplacian = DMatrix::<f64>::zeros(n, n);
         for &(u, v) in edges {
@@ -661,7 +663,10 @@ mod tests {
             laplacian[(u, v)] -= 1.0;
             laplacian[(v, u)] -= 1.0;
         }
-        let pinv = laplacian.pseudo_inverse(1e-10).expect("SVD pseudo-inverse");
+        let j = DMatrix::<f64>::from_element(n, n, 1.0 / n as f64);
+        let pinv =
+            (&laplacian + &j).try_inverse().expect("L + J/n is invertible for a connected graph")
+                - j;
         let norm = ((n - 1) * (n - 2)) as f64;
         edges
             .iter()
@@ -949,6 +954,16 @@ mod tests {
         assert_eq!(encounter_probability(10, 9), 0.2);
         assert_eq!(encounter_probability(1, 0), 0.0);
         assert_eq!(encounter_probability(0, 0), 0.0);
+    }
+
+    /// Regression: nalgebra's SVD pseudo-inverse was off by 4e-4 on this graph (the values
+    /// here were confirmed with exact rational arithmetic: edge 0 is exactly 61/645).
+    #[test]
+    fn reference_is_exact_on_the_graph_that_broke_the_svd() {
+        let edges = random_connected(7, 18, 7447096005118683074);
+        let got = edge_current_flow_betweenness(7, &edges).unwrap();
+        assert!((got[0] - 61.0 / 645.0).abs() < 1e-12, "{}", got[0]);
+        assert_close(&got, &naive_cfb(7, &edges), "regression graph");
     }
 
     proptest! {
