@@ -115,22 +115,21 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
     };
 
     // Region alignment needs the distance from the region point to every frontier.
-    let belief = &robot.belief;
     let d_robot_to_region = region.map(|q| ws.robot_field.cells_at(q));
-    if let Some(q) = region {
-        ws.aux_field.compute(|i| belief.at(i) == Belief::Free, &[q], None);
-    }
     ws.d.clear();
     ws.r.clear();
     ws.s.clear();
     robot.plans.claimed_frontiers(robot.id, &mut ws.claimed);
     for f in &ws.frontiers {
         ws.d.push(ws.robot_field.cells_at(f.rep));
-        ws.r.push(match d_robot_to_region {
-            Some(dq) if dq.is_finite() => ws.aux_field.cells_at(f.rep) - dq,
-            _ => 0.0,
-        });
         ws.s.push(spread(f.rep, &ws.claimed));
+    }
+    match (region, d_robot_to_region) {
+        (Some(q), Some(dq)) if dq.is_finite() => {
+            let field = robot.region_field(q);
+            ws.r.extend(ws.frontiers.iter().map(|f| field.cells_at(f.rep) - dq));
+        }
+        _ => ws.r.resize(ws.frontiers.len(), 0.0),
     }
     frontier_utilities(
         &ws.d,

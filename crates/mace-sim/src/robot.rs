@@ -5,6 +5,7 @@
 //! incremental (the journal of learned cells, the frontier tracker, the gain cache).
 
 use crate::gain_cache::GainCache;
+use mace_core::distance_field::DistanceField;
 use mace_core::frontier::{Frontier, FrontierTracker};
 use mace_core::grid::{Belief, BeliefGrid, Cell, GridGeometry};
 use mace_core::plans::PlanTable;
@@ -98,6 +99,19 @@ pub struct Meeting {
     pub dist_step: u64,
 }
 
+/// The distance field from the robot's region point, kept across planning events and
+/// updated incrementally as the belief grows (the region point only changes at region
+/// updates, so this saves a full field per plan).
+#[derive(Debug, Clone)]
+pub struct RegionField {
+    /// The region point it was computed from.
+    pub point: Cell,
+    /// The field over believed-free cells.
+    pub field: DistanceField,
+    /// Journal length the field is up to date with.
+    pub journal_len: usize,
+}
+
 /// Per-robot counters that end up in the trial result.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RobotStats {
@@ -153,6 +167,8 @@ pub struct Robot {
     pub done: bool,
     /// Cached information gains.
     pub gains: GainCache,
+    /// Field from the region point (allocated on the first region).
+    pub region_field: Option<RegionField>,
     /// Frontiers and region points of its last planning (for logs).
     pub last_frontiers: Vec<Frontier>,
     /// Region points of its last planning (for logs).
@@ -201,6 +217,7 @@ impl Robot {
             blacklist: Vec::new(),
             done: false,
             gains: GainCache::new(geom, gain_range_cells),
+            region_field: None,
             last_frontiers: Vec::new(),
             last_regions: Vec::new(),
             stats: RobotStats::default(),
@@ -230,6 +247,27 @@ impl Robot {
     /// Whether `cell` (or a cell within 2 of it) was dropped recently.
     pub fn is_blacklisted(&self, cell: Cell, now: u64) -> bool {
         self.blacklist.iter().any(|&(c, until)| until > now && c.dist2_cells(cell) <= 4)
+    }
+
+    /// The field from region point `q`, brought up to date with the belief: recomputed when
+    /// the region changed, otherwise extended with the cells learned since (exact either
+    /// way, see [`DistanceField::add_passable`]).
+    pub fn region_field(&mut self, q: Cell) -> &DistanceField {
+        let Robot { belief, journal, region_field, .. } = self;
+        let passable = |i: usize| belief.at(i) == Belief::Free;
+        let rf = region_field.get_or_insert_with(|| RegionField {
+            point: q,
+            field: DistanceField::new(belief.geometry()),
+            journal_len: usize::MAX,
+        });
+        if rf.point != q || rf.journal_len > journal.len() {
+            rf.field.compute(passable, &[q], None);
+            rf.point = q;
+        } else {
+            rf.field.add_passable(passable, &journal[rf.journal_len..]);
+        }
+        rf.journal_len = journal.len();
+        &rf.field
     }
 
     /// Processes journal entries from `from` on: frontier tracker, gain-cache stamps, and
