@@ -3,6 +3,7 @@
 //! (failures are `Err`, classified by [`crate::error`]).
 
 pub mod analyze;
+pub mod experiment;
 pub mod map;
 pub mod maps;
 pub mod merge;
@@ -22,6 +23,9 @@ pub enum Command {
     Map(map::Args),
     /// Check a MovingAI scenario file's optimal path lengths on a map.
     Scen(scen::Args),
+    /// The paper's experiment end to end: the four maps x every strategy x 20 seeds, the
+    /// connectivity analysis, and docs/results.md with its figures.
+    Experiment(experiment::Args),
     /// Connectivity metrics of a map: graph sizes, top-5 % current-flow betweenness,
     /// P_encounter.
     Analyze(analyze::Args),
@@ -43,6 +47,7 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         Command::Map(args) => map::run(args, out),
         Command::Scen(args) => scen::run(args, out),
         Command::Analyze(args) => analyze::run(args, out),
+        Command::Experiment(args) => experiment::run(args, out),
         Command::Vop(args) => {
             // Every failure of `vop` is about its input file or arguments.
             vop::run_to(args, out).map_err(|e| crate::error::bad_input(format!("{e:#}")))?;

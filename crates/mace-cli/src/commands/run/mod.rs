@@ -20,8 +20,8 @@ pub mod csv_out;
 pub mod manifest;
 pub mod merge;
 mod observer;
-mod report;
-mod resume;
+pub mod report;
+pub mod resume;
 
 use crate::configload;
 use crate::error::{BadInputExt as _, bad_input};
