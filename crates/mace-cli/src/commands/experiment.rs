@@ -173,7 +173,7 @@ fn analyse_maps(manifest: &Manifest, fig_dir: &Path) -> anyhow::Result<Vec<Conne
         .fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
     for (name, edges, truth) in &tops {
         let input = CfbMapInput {
-            map: format!("{name}: top {:.0}% current-flow betweenness", TOP_FRACTION * 100.0),
+            map: name.clone(),
             truth,
             edges: edges.iter().map(|&(a, b, v)| CfbEdge::between_cells(a, b, v)).collect(),
             value_range: lo.is_finite().then_some((lo, hi)),
