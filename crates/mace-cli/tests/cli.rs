@@ -173,6 +173,48 @@ fn map_show_reads_a_ros_map_beside_its_yaml() {
 }
 
 #[test]
+fn map_generate_reproduces_a_shipped_map_and_scales() {
+    let dir = TempDir::new("generate");
+    let same = dir.0.join("maze.map");
+    let out = mace(&["map", "generate", "--generator", "maze", "--out", path_str(&same)]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let shipped = fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../maps/maze.map")).unwrap();
+    assert!(fs::read(&same).unwrap() == shipped, "default parameters give the shipped maze");
+    let big = dir.0.join("big.map");
+    let out = mace(&[
+        "map",
+        "generate",
+        "--generator",
+        "urban",
+        "--width-m",
+        "120",
+        "--height-m",
+        "90",
+        "--out",
+        path_str(&big),
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(fs::read_to_string(&big).unwrap().starts_with("type octile\nheight 90\nwidth 120\n"));
+    assert_bad_input(
+        &mace(&["map", "generate", "--generator", "moon", "--out", path_str(&big)]),
+        &["unknown generator `moon`"],
+    );
+    assert_bad_input(
+        &mace(&[
+            "map",
+            "generate",
+            "--generator",
+            "maze",
+            "--width-m",
+            "3",
+            "--out",
+            path_str(&big),
+        ]),
+        &["generator `maze`", "width_m"],
+    );
+}
+
+#[test]
 fn maps_lists_a_header() {
     let out = mace(&["maps"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));

@@ -1,5 +1,8 @@
 //! `mace map show`: renders a map to a PNG, free white and walls black, `--scale` pixels per
-//! cell. A render wider or taller than [`render::MAX_SIDE_PX`] is refused when `--scale` is
+//! cell. `mace map generate`: runs one of the shipped maps' generators with another size or
+//! seed and writes a MovingAI `.map` (for scaling studies and new benchmark worlds).
+//!
+//! Rendering: A render wider or taller than [`render::MAX_SIDE_PX`] is refused when `--scale` is
 //! above 1; at scale 1 the map is shrunk instead by the smallest whole number of cells per
 //! pixel that fits, a pixel being black when any of its cells is a wall.
 
@@ -21,6 +24,30 @@ pub struct Args {
 enum MapCommand {
     /// Render a map to a PNG image.
     Show(ShowArgs),
+    /// Generate a map with a shipped generator (maze, tunnels, tunnels_modified, urban) at
+    /// another size or seed, as a MovingAI .map file.
+    Generate(GenerateArgs),
+}
+
+/// Arguments of `mace map generate`.
+#[derive(Debug, clap::Args)]
+pub struct GenerateArgs {
+    /// Generator: maze, tunnels, tunnels_modified or urban (the shipped maps' parameters
+    /// apart from size and seed; see maps/README.md).
+    #[arg(long, value_name = "NAME")]
+    pub generator: String,
+    /// Width in metres (= cells) [default: the shipped map's].
+    #[arg(long, value_name = "M")]
+    pub width_m: Option<u32>,
+    /// Height in metres (= cells) [default: the shipped map's].
+    #[arg(long, value_name = "M")]
+    pub height_m: Option<u32>,
+    /// Generator seed [default: the shipped map's].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// The .map file to write.
+    #[arg(long, value_name = "PATH")]
+    pub out: PathBuf,
 }
 
 /// Arguments of `mace map show`.
@@ -45,7 +72,64 @@ pub struct ShowArgs {
 pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     match &args.command {
         MapCommand::Show(show_args) => show(show_args, out),
+        MapCommand::Generate(gen_args) => generate(gen_args, out),
     }
+}
+
+fn generate(args: &GenerateArgs, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
+    use mace_core::mapgen::{maze, tunnels, urban};
+    let truth = match args.generator.as_str() {
+        "maze" => {
+            let d = maze::MazeParams::default();
+            let p = maze::MazeParams {
+                width_m: args.width_m.unwrap_or(d.width_m),
+                height_m: args.height_m.unwrap_or(d.height_m),
+                seed: args.seed.unwrap_or(d.seed),
+                ..d
+            };
+            maze::generate(&p)
+        }
+        "tunnels" | "tunnels_modified" => {
+            let mut p = tunnels::TunnelsModifiedParams::default();
+            let t = &mut p.base;
+            t.width_m = args.width_m.unwrap_or(t.width_m);
+            t.height_m = args.height_m.unwrap_or(t.height_m);
+            t.seed = args.seed.unwrap_or(t.seed);
+            if args.generator == "tunnels" {
+                tunnels::generate(&p.base)
+            } else {
+                tunnels::generate_modified(&p)
+            }
+        }
+        "urban" => {
+            let d = urban::UrbanParams::default();
+            let p = urban::UrbanParams {
+                width_m: args.width_m.unwrap_or(d.width_m),
+                height_m: args.height_m.unwrap_or(d.height_m),
+                seed: args.seed.unwrap_or(d.seed),
+                ..d
+            };
+            urban::generate(&p)
+        }
+        other => {
+            return Err(bad_input(format!(
+                "unknown generator `{other}` (expected maze, tunnels, tunnels_modified or urban)"
+            )));
+        }
+    }
+    .map_err(|e| bad_input(format!("generator `{}`: {e}", args.generator)))?;
+    let text = mace_core::formats::movingai::write(&truth);
+    std::fs::write(&args.out, text)
+        .bad_input(|| format!("{}: cannot write", args.out.display()))?;
+    writeln!(
+        out,
+        "wrote {}: {} x {} cells, {} free",
+        args.out.display(),
+        truth.width(),
+        truth.height(),
+        truth.free_count()
+    )?;
+    Ok(ExitCode::SUCCESS)
 }
 
 fn show(args: &ShowArgs, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
