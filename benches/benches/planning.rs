@@ -1,16 +1,20 @@
-//! Criterion benches of the planning graphs on the shipped `tunnels` map: building `G_move`
-//! on the true map, building the whole `G_comm` from visible sets, and the exact
-//! communication-point wavefront (Eq. 5) between two far-apart centroids, which queries
-//! `G_comm` lazily.
+//! Criterion benches of planning on the shipped maps: building `G_move` on the true `tunnels`
+//! map, building the whole `G_comm` from visible sets, the exact communication-point
+//! wavefront (Eq. 5) between two far-apart centroids, which queries `G_comm` lazily, and the
+//! frontier kernels on a half-explored `urban` belief (the incremental tracker update after a
+//! LiDAR scan, and grouping the frontier cells into frontiers).
 //!
 //! Run with `cargo bench -p mace-benches --bench planning`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mace_core::comm::CommModel;
 use mace_core::corridor::{CorridorScratch, solve_comm_points};
-use mace_core::grid::{Cell, Truth};
+use mace_core::frontier::{FrontierParams, FrontierScratch, FrontierTracker, extract_frontiers};
+use mace_core::grid::{BeliefGrid, Cell, Truth};
 use mace_core::mapgen::generate_shipped;
 use mace_core::planning_graph::PlanningGraph;
+use mace_core::sensing::sense;
+use mace_core::visibility::FovScratch;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -49,5 +53,56 @@ fn planning(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, planning);
+fn frontiers(c: &mut Criterion) {
+    let truth = generate_shipped("urban").expect("shipped map");
+    let geom = *truth.geometry();
+    // A belief built by scanning from free cells on a coarse lattice over the left half.
+    let mut belief = BeliefGrid::unknown(geom);
+    let mut fov = FovScratch::new();
+    for y in (10..geom.height() as i32).step_by(40) {
+        for x in (10..geom.width() as i32 / 2).step_by(40) {
+            let p = Cell::new(x, y);
+            if truth.is_free(p) {
+                sense(&truth, &mut belief, p, 200.0, &mut fov, |_, _| ());
+            }
+        }
+    }
+    let tracker = FrontierTracker::from_belief(&belief);
+    let params = FrontierParams { min_cells: 4, max_extent_cells: 20.0 };
+    let mut group = c.benchmark_group("frontiers_urban");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(300));
+    let mut scratch = FrontierScratch::default();
+    let mut out = Vec::new();
+    group.bench_function("extract_frontiers_half_known", |b| {
+        b.iter(|| {
+            extract_frontiers(&belief, &tracker, &params, &mut scratch, &mut out);
+            black_box(out.len())
+        })
+    });
+    // One more LiDAR scan into the half-known belief, with its tracker updates.
+    let p = (0..geom.len())
+        .map(|i| geom.cell(i))
+        .find(|&c| c.x > 300 && truth.is_free(c) && belief.get(c) == Some(mace_core::Belief::Free))
+        .expect("a known free cell to the right");
+    group.bench_function("scan_and_update_tracker", |b| {
+        b.iter_batched(
+            || (belief.clone(), tracker.clone()),
+            |(mut bel, mut tr)| {
+                let mut changed = Vec::new();
+                sense(&truth, &mut bel, p, 200.0, &mut fov, |i, _| changed.push(i));
+                for &i in &changed {
+                    tr.on_change(&bel, i);
+                }
+                black_box(tr.len())
+            },
+            criterion::BatchSize::LargeInput,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, planning, frontiers);
 criterion_main!(benches);

@@ -1,5 +1,6 @@
-//! Criterion bench of one whole trial on the shipped `maze` map per strategy (seed 0, the
-//! shipped config, no observer): everything a step does, end to end.
+//! Criterion benches of one whole trial on the shipped `maze` map per strategy (seed 0, the
+//! shipped config, no observer): everything a step does, end to end — and of the first 200
+//! steps of a MACE trial on `urban`, to read the cost of one step off.
 //!
 //! Run with `cargo bench -p mace-benches --bench trial`.
 
@@ -28,6 +29,28 @@ fn trial(c: &mut Criterion) {
             })
         });
     }
+    group.finish();
+
+    let urban = generate_shipped("urban").expect("shipped map");
+    let ucfg =
+        SimConfig::from_yaml(include_str!("../../configs/urban.yaml")).expect("shipped config");
+    let ustart = start_cell(&urban, 0).expect("free cell");
+    let mut group = c.benchmark_group("steps_urban_seed0");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(5))
+        .warm_up_time(Duration::from_millis(100));
+    group.throughput(criterion::Throughput::Elements(200));
+    group.bench_function("mace_first_200_steps", |b| {
+        b.iter(|| {
+            let mut t =
+                Trial::new("urban", &urban, ustart, &ucfg, Strategy::Mace, 0).expect("valid trial");
+            for _ in 0..200 {
+                t.step(&mut ());
+            }
+            black_box(t.step_count())
+        })
+    });
     group.finish();
 }
 
