@@ -351,8 +351,9 @@ fn shared_schemas() -> Option<PathBuf> {
 
 /// Reads an MCAP log with every CRC checked and validates each message against its embedded
 /// schema and, for Foxglove types, against Foxglove's published schema when available.
-/// Returns the number of messages per topic, the `/scene` entity ids (robot numbers kept,
-/// e.g. `robot_0/path`, `corridor_0_1`) and the `/events` lines.
+/// Returns the number of messages per topic, the entity ids of every scene topic (`/scene`,
+/// `/robot_<k>/plan`, `/corridors`; e.g. `robot_0/path`, `corridor_0_1`) and the `/events`
+/// lines.
 fn check_mcap(path: &Path, schemas: Option<&Path>) -> LogContents {
     use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
     use std::io::Read as _;
@@ -410,14 +411,13 @@ fn check_mcap(path: &Path, schemas: Option<&Path>) -> LogContents {
         if schemas.is_some() && schema.name.starts_with("foxglove.") {
             check(true);
         }
-        match m.channel.topic.as_str() {
-            "/scene" => {
-                for e in json["entities"].as_array().unwrap() {
-                    contents.scene_ids.insert(e["id"].as_str().unwrap().to_string());
-                }
+        if schema.name == "foxglove.SceneUpdate" {
+            for e in json["entities"].as_array().unwrap() {
+                contents.scene_ids.insert(e["id"].as_str().unwrap().to_string());
             }
-            "/events" => contents.events.push(json["message"].as_str().unwrap().to_string()),
-            _ => {}
+        }
+        if m.channel.topic == "/events" {
+            contents.events.push(json["message"].as_str().unwrap().to_string());
         }
         *contents.counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
     }
@@ -514,12 +514,17 @@ fn run_writes_every_output() {
             "/robot_0/belief",
             "/robot_2/belief",
             "/scene",
+            "/robot_0/plan",
+            "/robot_2/plan",
             "/tf",
             "/events",
             "/metrics",
         ] {
             assert!(counts.get(topic).is_some_and(|&n| n > 0), "{}: no {topic}", log.display());
         }
+        // Plans are written when they change, not every step.
+        assert!(counts["/robot_0/plan"] < counts["/scene"], "{}: {counts:?}", log.display());
+        assert_eq!(counts.contains_key("/corridors"), r == "mace", "{}", log.display());
         assert_eq!(counts["/map/truth"], 1);
         assert_eq!(counts["/scene"], counts["/metrics"]);
         let ids = &log_contents.scene_ids;
@@ -547,7 +552,10 @@ fn run_writes_every_output() {
     mace_run(&map, &cfg, &summary_out, &["--seeds", "1", "--strategy", "mace", "--log", "summary"]);
     let contents = check_mcap(&summary_out.join("trials/mace-seed0.mcap"), schemas.as_deref());
     let counts = &contents.counts;
-    assert!(counts.keys().all(|t| !t.contains("belief") && t != "/map/truth"), "{counts:?}");
+    assert!(
+        counts.keys().all(|t| !t.starts_with("/robot_") && t != "/map/truth" && t != "/corridors"),
+        "no beliefs, plans or corridors: {counts:?}"
+    );
     assert!(counts["/scene"] > 0 && counts["/events"] > 0 && counts["/metrics"] > 0);
     let ids = &contents.scene_ids;
     assert!(ids.contains("robot_0") && ids.contains("links"), "{ids:?}");

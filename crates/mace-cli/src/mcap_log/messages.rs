@@ -193,9 +193,11 @@ pub struct PackedElementField {
     pub numeric_type: u8,
 }
 
-/// `foxglove.Grid` with its data already base64-encoded.
+/// `foxglove.Grid` without its `data` field, which [`GridEncoder`] appends as raw text
+/// (base64 needs no JSON escaping, and scanning 400 kB of it for escapes is most of what
+/// serialising it as a string would cost).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct GridMsg<'a> {
+pub struct GridHeader {
     /// Time of the grid.
     pub timestamp: Time,
     /// Frame the pose is given in.
@@ -212,33 +214,37 @@ pub struct GridMsg<'a> {
     pub cell_stride: u32,
     /// The single [`GRID_FIELD`] field, a UINT8 at offset 0.
     pub fields: [PackedElementField; 1],
-    /// Base64 of the cell bytes, row 0 = southernmost row.
-    pub data: &'a str,
 }
 
-/// Reusable buffers for grid messages, so that writing a grid allocates nothing once the
-/// buffers have grown to the grid's size.
+/// The reusable buffer for grid messages, so that writing a grid allocates nothing once it
+/// has grown to the grid's size.
 #[derive(Debug, Default)]
 pub struct GridEncoder {
     cells: Vec<u8>,
-    base64: String,
 }
 
 impl GridEncoder {
     /// Appends the JSON of a `/map/truth` message for `truth` at `time` to `out`.
     ///
+    /// # Errors
+    /// When the header cannot be serialised (never, for these plain fields).
+    ///
     /// # Complexity
-    /// `O(cells)`: one pass to map and re-order the cells, one to base64-encode them.
+    /// `O(cells)`: one pass to map and re-order the cells, one to base64-encode them
+    /// straight into `out`.
     pub fn truth_json(
         &mut self,
         truth: &TruthGrid,
         time: Time,
         out: &mut Vec<u8>,
-    ) -> serde_json::Result<()> {
+    ) -> anyhow::Result<()> {
         self.grid_json(truth, truth_byte, time, TRUTH_Z_M, out)
     }
 
     /// Appends the JSON of a `/robot_<k>/belief` message for `belief` at `time` to `out`.
+    ///
+    /// # Errors
+    /// As [`Self::truth_json`].
     ///
     /// # Complexity
     /// `O(cells)`, as [`Self::truth_json`].
@@ -247,24 +253,22 @@ impl GridEncoder {
         belief: &BeliefGrid,
         time: Time,
         out: &mut Vec<u8>,
-    ) -> serde_json::Result<()> {
+    ) -> anyhow::Result<()> {
         self.grid_json(belief, belief_byte, time, BELIEF_Z_M, out)
     }
 
     fn grid_json<T: Copy>(
         &mut self,
         grid: &CoreGrid<T>,
-        byte: fn(T) -> u8,
+        byte: impl Fn(T) -> u8,
         time: Time,
         z_m: f64,
         out: &mut Vec<u8>,
-    ) -> serde_json::Result<()> {
+    ) -> anyhow::Result<()> {
         flip_rows_into(grid, byte, &mut self.cells);
-        self.base64.clear();
-        base64::engine::general_purpose::STANDARD.encode_string(&self.cells, &mut self.base64);
         let geom = grid.geometry();
         let resolution_m = geom.resolution_m();
-        let msg = GridMsg {
+        let header = GridHeader {
             timestamp: time,
             frame_id: MAP_FRAME,
             pose: Pose::at(Vector3::at(geom.origin_m(), z_m)),
@@ -277,9 +281,26 @@ impl GridEncoder {
                 offset: 0,
                 numeric_type: NUMERIC_UINT8,
             }],
-            data: &self.base64,
         };
-        serde_json::to_writer(out, &msg)
+        let start = out.len();
+        serde_json::to_writer(&mut *out, &header)?;
+        // serde_json closes a struct with `}` and nothing after it: reopen the object and
+        // append the data field by hand. The standard base64 alphabet (letters, digits,
+        // `+`, `/`, `=`) needs no escaping in a JSON string.
+        anyhow::ensure!(
+            out.len() > start && out.pop() == Some(b'}'),
+            "the grid header did not serialise as a JSON object"
+        );
+        out.extend_from_slice(b",\"data\":\"");
+        let data_at = out.len();
+        let data_len = base64::encoded_len(self.cells.len(), true)
+            .ok_or_else(|| anyhow::anyhow!("{} cells are too many to encode", self.cells.len()))?;
+        out.resize(data_at + data_len, 0);
+        let written = base64::engine::general_purpose::STANDARD
+            .encode_slice(&self.cells, &mut out[data_at..])?;
+        out.truncate(data_at + written);
+        out.extend_from_slice(b"\"}");
+        Ok(())
     }
 }
 
@@ -291,32 +312,33 @@ fn truth_byte(t: Truth) -> u8 {
 }
 
 fn belief_byte(b: Belief) -> u8 {
-    match b {
-        Belief::Unknown => BELIEF_UNKNOWN,
-        Belief::Free => BELIEF_FREE,
-        Belief::Occupied => BELIEF_OCCUPIED,
-    }
+    // A sum of selects rather than a `match`, which compiles to a table lookup by shifting
+    // that does not vectorise; this runs for every cell of every belief message.
+    u8::from(b == Belief::Unknown) * BELIEF_UNKNOWN
+        + u8::from(b == Belief::Free) * BELIEF_FREE
+        + u8::from(b == Belief::Occupied) * BELIEF_OCCUPIED
 }
 
 /// Writes `grid`'s cells through `byte` into `out` in Foxglove order: mace row
 /// `height - 1` (the south edge) first. `out` is cleared first and reused.
-fn flip_rows_into<T: Copy>(grid: &CoreGrid<T>, byte: fn(T) -> u8, out: &mut Vec<u8>) {
+fn flip_rows_into<T: Copy>(grid: &CoreGrid<T>, byte: impl Fn(T) -> u8, out: &mut Vec<u8>) {
+    // Sized once and filled row by row through slices, which the compiler turns into a
+    // branch-free loop; pushing cell by cell costs a capacity check each.
     out.clear();
-    out.reserve(grid.len());
+    out.resize(grid.len(), 0);
     let width = grid.width() as usize;
-    for row in grid.cells().chunks_exact(width).rev() {
-        out.extend(row.iter().map(|&c| byte(c)));
+    let rows = grid.cells().chunks_exact(width).rev();
+    for (dst, row) in out.chunks_exact_mut(width).zip(rows) {
+        for (d, &c) in dst.iter_mut().zip(row) {
+            *d = byte(c);
+        }
     }
 }
 
-/// One robot as drawn in one frame of `/scene`. Positions are world metres in the map frame
+/// What one robot plans, as `/robot_<k>/plan` draws it. Positions are world metres in the map frame
 /// (cell centres from [`mace_core::GridGeometry::cell_center_m`]).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct RobotDraw {
-    /// Robot id (colour and entity ids follow it).
-    pub id: usize,
-    /// Current position.
-    pub pos_m: [f64; 2],
+pub struct PlanDraw {
     /// Planned path, in travel order (drawn when it has two points or more).
     pub path_m: Vec<[f64; 2]>,
     /// Current target, if any.
@@ -325,8 +347,20 @@ pub struct RobotDraw {
     pub frontiers_m: Vec<[f64; 2]>,
     /// Region points this robot knows.
     pub regions_m: Vec<[f64; 2]>,
+}
+
+/// One robot as drawn at one step: its pose and state on `/scene`, its plan on
+/// `/robot_<k>/plan`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotDraw {
+    /// Robot id (colour and entity ids follow it).
+    pub id: usize,
+    /// Current position, world metres.
+    pub pos_m: [f64; 2],
     /// Whether the robot is waiting at a communication point.
     pub waiting: bool,
+    /// What it plans.
+    pub plan: PlanDraw,
 }
 
 /// A communication corridor `C_ab` between robots `a` and `b`.
@@ -340,7 +374,7 @@ pub struct CorridorDraw {
     pub points_m: Vec<[f64; 2]>,
 }
 
-/// Everything `/scene` (and `/tf`) shows at one step.
+/// Everything `/scene`, `/tf`, the plan topics and `/corridors` show at one step.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneFrame {
     /// Every robot.
@@ -526,31 +560,15 @@ const PATH_Z_CELLS: f64 = 0.3;
 const LINK_Z_CELLS: f64 = 0.6;
 const MARKER_Z_CELLS: f64 = 0.5;
 
-/// Builds the `/scene` update for `frame` at `time`.
-///
-/// The update first deletes every entity of the topic, then adds the frame's entities under
-/// stable ids (`robot_<k>`, `robot_<k>/path`, `robot_<k>/target`, `robot_<k>/frontiers`,
-/// `robot_<k>/regions`, `corridor_<a>_<b>`, `links`), so Foxglove replaces rather than
-/// accumulates, and a target or corridor that is gone this step vanishes with it.
+/// Checks that every link and corridor of `frame` names robots that are in it.
 ///
 /// # Errors
-/// When a link or corridor names a robot id that is not in `frame.robots`.
-///
-/// # Complexity
-/// `O(robots · robots + total points)`; robot look-ups are linear scans of a small team.
-pub fn scene_update(
-    frame: &SceneFrame,
-    time: Time,
-    style: &SceneStyle,
-) -> anyhow::Result<SceneUpdate> {
-    let mut entities = Vec::with_capacity(5 * frame.robots.len() + frame.corridors.len() + 1);
-    let cell = style.cell_m;
-    for robot in &frame.robots {
-        push_robot(&mut entities, robot, time, style);
-    }
+/// The first link or corridor that names a robot id missing from `frame.robots`.
+pub fn check_frame(frame: &SceneFrame) -> anyhow::Result<()> {
+    let known = |id: usize| frame.robots.iter().any(|r| r.id == id);
     for corridor in &frame.corridors {
         for id in [corridor.a, corridor.b] {
-            if !frame.robots.iter().any(|r| r.id == id) {
+            if !known(id) {
                 anyhow::bail!(
                     "corridor {}-{} names robot {id}, which is not in the frame",
                     corridor.a,
@@ -558,12 +576,87 @@ pub fn scene_update(
                 );
             }
         }
+    }
+    for &(a, b) in &frame.links {
+        for id in [a, b] {
+            if !known(id) {
+                anyhow::bail!("link {a}-{b} names robot {id}, which is not in the frame");
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds the `/scene` update for `frame` at `time`: what moves every step.
+///
+/// The update first deletes every entity of the topic, then adds each robot (`robot_<k>`)
+/// and the live links (`links`) under stable ids, so Foxglove replaces rather than
+/// accumulates, and a link that is gone this step vanishes with it.
+///
+/// # Errors
+/// When a link or corridor names a robot id that is not in `frame.robots`.
+///
+/// # Complexity
+/// `O(robots · (robots + links))`; robot look-ups are linear scans of a small team.
+pub fn scene_update(
+    frame: &SceneFrame,
+    time: Time,
+    style: &SceneStyle,
+) -> anyhow::Result<SceneUpdate> {
+    check_frame(frame)?;
+    let mut entities = Vec::with_capacity(frame.robots.len() + 1);
+    for robot in &frame.robots {
+        entities.push(robot_body(robot, time, style));
+    }
+    if !frame.links.is_empty() {
+        let mut points = Vec::with_capacity(2 * frame.links.len());
+        for &(a, b) in &frame.links {
+            for id in [a, b] {
+                if let Some(robot) = frame.robots.iter().find(|r| r.id == id) {
+                    points.push(robot.pos_m);
+                }
+            }
+        }
+        let mut e = SceneEntity::new("links".to_owned(), time);
+        e.lines.push(line(LINE_LIST, &points, LINK_Z_CELLS * style.cell_m, 3.0, LINK_COLOR));
+        entities.push(e);
+    }
+    Ok(SceneUpdate { deletions: delete_all(time), entities })
+}
+
+/// Builds robot `robot.id`'s `/robot_<k>/plan` update at `time`: what changes only when
+/// the robot replans.
+///
+/// Like `/scene`, the update deletes every entity of its topic first and then adds the
+/// whole current plan (`robot_<k>/path`, `robot_<k>/target`, `robot_<k>/frontiers`,
+/// `robot_<k>/regions`, each only when there is something to draw), so the latest message
+/// alone is the state: a viewer that seeks shows the right plan without replaying earlier
+/// messages.
+///
+/// # Complexity
+/// `O(points of the plan)`.
+pub fn plan_update(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneUpdate {
+    let mut entities = Vec::with_capacity(4);
+    push_plan(&mut entities, robot, time, style);
+    SceneUpdate { deletions: delete_all(time), entities }
+}
+
+/// Builds the `/corridors` update at `time`: every corridor (`corridor_<a>_<b>`), after
+/// deleting every entity of the topic, as [`plan_update`] does. The caller checks that the
+/// corridors name robots of the frame ([`check_frame`]).
+///
+/// # Complexity
+/// `O(corridor cells)`.
+pub fn corridors_update(corridors: &[CorridorDraw], time: Time, style: &SceneStyle) -> SceneUpdate {
+    let cell = style.cell_m;
+    let mut entities = Vec::with_capacity(corridors.len());
+    for corridor in corridors {
         let (Some(&first), Some(&last)) = (corridor.points_m.first(), corridor.points_m.last())
         else {
             continue;
         };
         let mut e = SceneEntity::new(format!("corridor_{}_{}", corridor.a, corridor.b), time);
-        e.lines.push(line(LINE_STRIP, vec![first, last], PATH_Z_CELLS * cell, 4.0, CORRIDOR_COLOR));
+        e.lines.push(line(LINE_STRIP, &[first, last], PATH_Z_CELLS * cell, 4.0, CORRIDOR_COLOR));
         e.spheres.extend(corridor.points_m.iter().map(|&p| SizedPrimitive {
             pose: Pose::at(Vector3::at(p, PATH_Z_CELLS * cell)),
             size: Vector3::splat(0.8 * cell),
@@ -578,32 +671,18 @@ pub fn scene_update(
         ));
         entities.push(e);
     }
-    if !frame.links.is_empty() {
-        let mut points = Vec::with_capacity(2 * frame.links.len());
-        for &(a, b) in &frame.links {
-            for id in [a, b] {
-                let Some(robot) = frame.robots.iter().find(|r| r.id == id) else {
-                    anyhow::bail!("link {a}-{b} names robot {id}, which is not in the frame");
-                };
-                points.push(robot.pos_m);
-            }
-        }
-        let mut e = SceneEntity::new("links".to_owned(), time);
-        e.lines.push(line(LINE_LIST, points, LINK_Z_CELLS * cell, 3.0, LINK_COLOR));
-        entities.push(e);
-    }
-    let deletions =
-        vec![SceneEntityDeletion { timestamp: time, kind: DELETE_ALL, id: String::new() }];
-    Ok(SceneUpdate { deletions, entities })
+    SceneUpdate { deletions: delete_all(time), entities }
 }
 
-fn push_robot(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, style: &SceneStyle) {
+fn delete_all(time: Time) -> Vec<SceneEntityDeletion> {
+    vec![SceneEntityDeletion { timestamp: time, kind: DELETE_ALL, id: String::new() }]
+}
+
+fn robot_body(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneEntity {
     let cell = style.cell_m;
     let color = robot_color(robot.id);
     let diameter_m = style.robot_diameter_m();
-    let prefix = format!("robot_{}", robot.id);
-
-    let mut body = SceneEntity::new(prefix.clone(), time);
+    let mut body = SceneEntity::new(format!("robot_{}", robot.id), time);
     body.spheres.push(SizedPrimitive {
         pose: Pose::at(Vector3::at(robot.pos_m, diameter_m / 2.0)),
         size: Vector3::splat(diameter_m),
@@ -623,14 +702,20 @@ fn push_robot(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, st
         });
     }
     body.metadata.push(KeyValuePair { key: "waiting".into(), value: robot.waiting.to_string() });
-    entities.push(body);
+    body
+}
 
-    if robot.path_m.len() >= 2 {
+fn push_plan(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, style: &SceneStyle) {
+    let cell = style.cell_m;
+    let color = robot_color(robot.id);
+    let plan = &robot.plan;
+    let prefix = format!("robot_{}", robot.id);
+    if plan.path_m.len() >= 2 {
         let mut e = SceneEntity::new(format!("{prefix}/path"), time);
-        e.lines.push(line(LINE_STRIP, robot.path_m.clone(), PATH_Z_CELLS * cell, 2.0, color));
+        e.lines.push(line(LINE_STRIP, &plan.path_m, PATH_Z_CELLS * cell, 2.0, color));
         entities.push(e);
     }
-    if let Some(target) = robot.target_m {
+    if let Some(target) = plan.target_m {
         let mut e = SceneEntity::new(format!("{prefix}/target"), time);
         e.cylinders.push(CylinderPrimitive {
             pose: Pose::at(Vector3::at(target, 0.15 * cell)),
@@ -641,20 +726,20 @@ fn push_robot(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, st
         });
         entities.push(e);
     }
-    if !robot.frontiers_m.is_empty() {
+    if !plan.frontiers_m.is_empty() {
         let mut e = SceneEntity::new(format!("{prefix}/frontiers"), time);
         let c = color.lighten(0.35).alpha(0.9);
-        e.spheres.extend(robot.frontiers_m.iter().map(|&p| SizedPrimitive {
+        e.spheres.extend(plan.frontiers_m.iter().map(|&p| SizedPrimitive {
             pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
             size: Vector3::splat(1.2 * cell),
             color: c,
         }));
         entities.push(e);
     }
-    if !robot.regions_m.is_empty() {
+    if !plan.regions_m.is_empty() {
         let mut e = SceneEntity::new(format!("{prefix}/regions"), time);
         let c = color.alpha(0.45);
-        e.cubes.extend(robot.regions_m.iter().map(|&p| SizedPrimitive {
+        e.cubes.extend(plan.regions_m.iter().map(|&p| SizedPrimitive {
             pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
             size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.5 * cell },
             color: c,
@@ -665,7 +750,7 @@ fn push_robot(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, st
 
 fn line(
     kind: u8,
-    points_m: Vec<[f64; 2]>,
+    points_m: &[[f64; 2]],
     z_m: f64,
     thickness_px: f64,
     color: Color,
@@ -675,7 +760,7 @@ fn line(
         pose: Pose::at(Vector3::at([0.0, 0.0], 0.0)),
         thickness: thickness_px,
         scale_invariant: true,
-        points: points_m.into_iter().map(|p| Vector3::at(p, z_m)).collect(),
+        points: points_m.iter().map(|&p| Vector3::at(p, z_m)).collect(),
         color,
         colors: [],
         indices: [],
@@ -903,6 +988,22 @@ mod tests {
     }
 
     #[test]
+    fn hand_written_grid_json_parses_with_padding_and_appends() {
+        // 4 x 2 = 8 cells: base64 needs one padding character. The message is appended
+        // after what `out` already holds, as a caller's reused buffer may.
+        let geom = GridGeometry::new(4, 2, 1.0, [0.0, 0.0]).unwrap();
+        let belief = BeliefGrid::unknown(geom);
+        let mut out = b"prefix".to_vec();
+        GridEncoder::default().belief_json(&belief, Time::from_ns(3), &mut out).unwrap();
+        assert!(out.starts_with(b"prefix{"));
+        let (v, data) = decode(&out[6..]);
+        assert_eq!(data, [BELIEF_UNKNOWN; 8]);
+        assert!(v["data"].as_str().unwrap().ends_with('='));
+        assert_eq!(v["timestamp"]["nsec"], 3);
+        assert_eq!(v.as_object().unwrap().len(), 9, "the eight header fields and data");
+    }
+
+    #[test]
     fn belief_bytes_follow_the_documented_values() {
         assert_eq!(
             [Belief::Unknown, Belief::Free, Belief::Occupied].map(belief_byte),
@@ -930,11 +1031,13 @@ mod tests {
                 RobotDraw {
                     id: 0,
                     pos_m: [1.5, 2.5],
-                    path_m: vec![[1.5, 2.5], [2.5, 2.5], [3.5, 3.5]],
-                    target_m: Some([3.5, 3.5]),
-                    frontiers_m: vec![[5.5, 5.5], [6.5, 1.5]],
-                    regions_m: vec![[6.5, 5.5]],
                     waiting: false,
+                    plan: PlanDraw {
+                        path_m: vec![[1.5, 2.5], [2.5, 2.5], [3.5, 3.5]],
+                        target_m: Some([3.5, 3.5]),
+                        frontiers_m: vec![[5.5, 5.5], [6.5, 1.5]],
+                        regions_m: vec![[6.5, 5.5]],
+                    },
                 },
                 RobotDraw { id: 1, pos_m: [8.5, 8.5], waiting: true, ..RobotDraw::default() },
             ],
@@ -943,43 +1046,61 @@ mod tests {
         }
     }
 
+    fn ids(update: &SceneUpdate) -> Vec<&str> {
+        update.entities.iter().map(|e| e.id.as_str()).collect()
+    }
+
     #[test]
     fn scene_ids_are_stable_and_the_topic_is_cleared_first() {
         let style = SceneStyle { cell_m: 1.0 };
         let update = scene_update(&frame(), Time::from_ns(5), &style).unwrap();
-        let ids: Vec<&str> = update.entities.iter().map(|e| e.id.as_str()).collect();
-        assert_eq!(
-            ids,
-            [
-                "robot_0",
-                "robot_0/path",
-                "robot_0/target",
-                "robot_0/frontiers",
-                "robot_0/regions",
-                "robot_1",
-                "corridor_0_1",
-                "links"
-            ]
-        );
+        assert_eq!(ids(&update), ["robot_0", "robot_1", "links"]);
         assert_eq!(update.deletions.len(), 1);
         assert_eq!(update.deletions[0].kind, DELETE_ALL);
         let again = scene_update(&frame(), Time::from_ns(6), &style).unwrap();
-        let ids_again: Vec<&str> = again.entities.iter().map(|e| e.id.as_str()).collect();
-        assert_eq!(ids, ids_again);
+        assert_eq!(ids(&update), ids(&again));
         // The link joins the two robots' positions.
-        let link = &update.entities[7].lines[0];
+        let link = &update.entities[2].lines[0];
         assert_eq!((link.points[0].x, link.points[1].x), (1.5, 8.5));
         // Robots differ in colour.
-        assert_ne!(update.entities[0].spheres[0].color, update.entities[5].spheres[0].color);
-        assert_eq!(update.entities[5].texts[0].text, "R1 waiting");
+        assert_ne!(update.entities[0].spheres[0].color, update.entities[1].spheres[0].color);
+        assert_eq!(update.entities[1].texts[0].text, "R1 waiting");
     }
 
     #[test]
-    fn links_to_unknown_robots_are_reported() {
+    fn plans_and_corridors_hold_the_whole_picture_under_stable_ids() {
+        let style = SceneStyle { cell_m: 1.0 };
+        let f = frame();
+        let update = plan_update(&f.robots[0], Time::from_ns(5), &style);
+        assert_eq!(
+            ids(&update),
+            ["robot_0/path", "robot_0/target", "robot_0/frontiers", "robot_0/regions"]
+        );
+        assert_eq!(update.deletions[0].kind, DELETE_ALL);
+        assert_eq!(update.entities[0].lines[0].points.len(), 3);
+        assert_eq!(update.entities[2].spheres.len(), 2);
+        // A robot without a plan clears its topic.
+        let cleared = plan_update(&f.robots[1], Time::from_ns(6), &style);
+        assert!(cleared.entities.is_empty());
+        assert_eq!(cleared.deletions.len(), 1);
+        let corridors = corridors_update(&f.corridors, Time::from_ns(5), &style);
+        assert_eq!(ids(&corridors), ["corridor_0_1"]);
+        assert_eq!(corridors.entities[0].spheres.len(), 2);
+        assert_eq!(corridors.entities[0].texts[0].text, "C0-1");
+        assert_eq!(corridors.deletions[0].kind, DELETE_ALL);
+    }
+
+    #[test]
+    fn links_and_corridors_to_unknown_robots_are_reported() {
+        let style = SceneStyle { cell_m: 1.0 };
         let mut f = frame();
         f.links.push((1, 7));
-        let err = scene_update(&f, Time::from_ns(0), &SceneStyle { cell_m: 1.0 }).unwrap_err();
+        let err = scene_update(&f, Time::from_ns(0), &style).unwrap_err();
         assert_eq!(err.to_string(), "link 1-7 names robot 7, which is not in the frame");
+        let mut f = frame();
+        f.corridors[0].b = 4;
+        let err = scene_update(&f, Time::from_ns(0), &style).unwrap_err();
+        assert_eq!(err.to_string(), "corridor 0-4 names robot 4, which is not in the frame");
     }
 
     #[test]

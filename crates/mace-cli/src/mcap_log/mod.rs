@@ -9,6 +9,8 @@
 //! | `/map/truth`        | `foxglove.Grid`            | once, at step 0                  |
 //! | `/robot_<k>/belief` | `foxglove.Grid`            | when the caller asks             |
 //! | `/scene`            | `foxglove.SceneUpdate`     | with every [`TrialLog::scene`]   |
+//! | `/robot_<k>/plan`   | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when robot `k`'s plan changed |
+//! | `/corridors`        | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when the corridors changed |
 //! | `/tf`               | `foxglove.FrameTransforms` | with every [`TrialLog::scene`]   |
 //! | `/events`           | `foxglove.Log`             | per event                        |
 //! | `/metrics`          | `mace.Metrics`             | per step the caller reports      |
@@ -16,14 +18,19 @@
 //! Time is simulated: the log time, the publish time and every `timestamp` field of a
 //! message written for step `s` are `s × step_duration_s`. The writer knows nothing of the
 //! simulation; callers hand it plain grids and [`SceneFrame`]s. It does not decide how often
-//! beliefs are written, which is the caller's trade between file size and detail.
+//! beliefs are written, which is the caller's trade between file size and detail. It does
+//! leave out plan and corridor messages that would repeat the topic's previous one: paths,
+//! frontiers, regions and corridors are most of a scene's bytes and change only when a robot
+//! replans or a window is scheduled, while robots move every step. A plan or corridor topic
+//! is added to the file with its first message, so a log that never draws them (a summary
+//! log) does not list them.
 
 mod messages;
 mod schemas;
 #[cfg(test)]
 mod tests;
 
-pub use messages::{CorridorDraw, EventLevel, MetricsFrame, RobotDraw, SceneFrame};
+pub use messages::{CorridorDraw, EventLevel, MetricsFrame, PlanDraw, RobotDraw, SceneFrame};
 
 use anyhow::{Context as _, ensure};
 use mace_core::{BeliefGrid, TruthGrid};
@@ -35,8 +42,10 @@ use std::path::Path;
 
 /// Topic of the ground-truth grid.
 pub const TOPIC_TRUTH: &str = "/map/truth";
-/// Topic of scene updates.
+/// Topic of the scene's moving part: robots and links.
 pub const TOPIC_SCENE: &str = "/scene";
+/// Topic of the communication corridors.
+pub const TOPIC_CORRIDORS: &str = "/corridors";
 /// Topic of transforms.
 pub const TOPIC_TF: &str = "/tf";
 /// Topic of event lines.
@@ -47,6 +56,11 @@ pub const TOPIC_METRICS: &str = "/metrics";
 /// Topic of robot `k`'s belief grid.
 pub fn belief_topic(k: usize) -> String {
     format!("/robot_{k}/belief")
+}
+
+/// Topic of robot `k`'s plan: path, target, frontiers and regions.
+pub fn plan_topic(k: usize) -> String {
+    format!("/robot_{k}/plan")
 }
 
 /// Message encoding of every channel (MCAP well-known value).
@@ -79,6 +93,12 @@ struct Channels {
     truth: u16,
     beliefs: Vec<u16>,
     scene: u16,
+    /// Each robot's plan channel, added with its first message.
+    plans: Vec<Option<u16>>,
+    /// The corridors' channel, added with its first message.
+    corridors: Option<u16>,
+    /// Schema id of `foxglove.SceneUpdate`, for adding the channels above.
+    scene_schema: u16,
     tf: u16,
     events: u16,
     metrics: u16,
@@ -100,6 +120,10 @@ pub struct TrialLog<W: Write + Seek> {
     grids: GridEncoder,
     json: Vec<u8>,
     style: SceneStyle,
+    /// What each robot's plan topic shows now (nothing before its first message).
+    plans_shown: Vec<PlanDraw>,
+    /// What `/corridors` shows now.
+    corridors_shown: Vec<CorridorDraw>,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for TrialLog<W> {
@@ -187,6 +211,9 @@ impl<W: Write + Seek> TrialLog<W> {
                 .map(|k| channel(grid, &belief_topic(k)))
                 .collect::<anyhow::Result<_>>()?,
             scene: channel(scene, TOPIC_SCENE)?,
+            plans: vec![None; robot_count],
+            corridors: None,
+            scene_schema: scene,
             tf: channel(tf, TOPIC_TF)?,
             events: channel(log, TOPIC_EVENTS)?,
             metrics: channel(metrics, TOPIC_METRICS)?,
@@ -200,6 +227,8 @@ impl<W: Write + Seek> TrialLog<W> {
             grids: GridEncoder::default(),
             json: Vec::new(),
             style: SceneStyle { cell_m: options.cell_size_m },
+            plans_shown: vec![PlanDraw::default(); robot_count],
+            corridors_shown: Vec::new(),
         })
     }
 
@@ -217,7 +246,6 @@ impl<W: Write + Seek> TrialLog<W> {
         self.json.clear();
         self.grids
             .truth_json(truth, time, &mut self.json)
-            .map_err(anyhow::Error::from)
             .and_then(|()| self.emit(self.channels.truth, step))
             .with_context(|| format!("{}: writing {TOPIC_TRUTH} at step {step}", self.label))
     }
@@ -242,29 +270,86 @@ impl<W: Write + Seek> TrialLog<W> {
         self.json.clear();
         self.grids
             .belief_json(belief, time, &mut self.json)
-            .map_err(anyhow::Error::from)
             .and_then(|()| self.emit(channel, step))
             .with_context(|| {
                 format!("{}: writing {} at step {step}", self.label, belief_topic(robot))
             })
     }
 
-    /// Writes `/scene` for `frame` and `/tf` with each robot's frame.
+    /// Writes `/scene` for `frame` and `/tf` with each robot's frame, then
+    /// `/robot_<k>/plan` for each robot whose plan differs from what that topic shows, and
+    /// `/corridors` when the corridors differ from what it shows (before a topic's first
+    /// message it shows nothing, so empty plans are never written). A robot missing from
+    /// `frame` keeps its plan on screen.
     ///
     /// # Errors
-    /// When a link or corridor names a robot that is not in the frame, or on a write failure.
+    /// When a link or corridor names a robot that is not in the frame, when a robot id is
+    /// not below the robot count given at creation, or on a write failure.
+    ///
+    /// # Complexity
+    /// `O(robots · (robots + links) + plan points)`: plans are compared point by point,
+    /// and formatted only when they changed.
     pub fn scene(&mut self, step: u64, frame: &SceneFrame) -> anyhow::Result<()> {
         let time = Time::from_ns(self.time_ns(step));
-        let result = (|| {
+        let result = (|| -> anyhow::Result<()> {
+            let robots = self.plans_shown.len();
+            if let Some(r) = frame.robots.iter().find(|r| r.id >= robots) {
+                anyhow::bail!(
+                    "robot {} has no plan channel (the log was created for {robots} robots)",
+                    r.id
+                );
+            }
             let update = messages::scene_update(frame, time, &self.style)?;
             self.json.clear();
             serde_json::to_writer(&mut self.json, &update)?;
             self.emit(self.channels.scene, step)?;
             self.json.clear();
             serde_json::to_writer(&mut self.json, &messages::frame_transforms(frame, time))?;
-            self.emit(self.channels.tf, step)
+            self.emit(self.channels.tf, step)?;
+            for robot in &frame.robots {
+                if self.plans_shown[robot.id] == robot.plan {
+                    continue;
+                }
+                let channel = match self.channels.plans[robot.id] {
+                    Some(channel) => channel,
+                    None => {
+                        let channel = self.add_scene_channel(&plan_topic(robot.id))?;
+                        self.channels.plans[robot.id] = Some(channel);
+                        channel
+                    }
+                };
+                self.json.clear();
+                let update = messages::plan_update(robot, time, &self.style);
+                serde_json::to_writer(&mut self.json, &update)?;
+                self.emit(channel, step)?;
+                self.plans_shown[robot.id].clone_from(&robot.plan);
+            }
+            if self.corridors_shown != frame.corridors {
+                let channel = match self.channels.corridors {
+                    Some(channel) => channel,
+                    None => {
+                        let channel = self.add_scene_channel(TOPIC_CORRIDORS)?;
+                        self.channels.corridors = Some(channel);
+                        channel
+                    }
+                };
+                self.json.clear();
+                let update = messages::corridors_update(&frame.corridors, time, &self.style);
+                serde_json::to_writer(&mut self.json, &update)?;
+                self.emit(channel, step)?;
+                self.corridors_shown.clone_from(&frame.corridors);
+            }
+            Ok(())
         })();
         result.with_context(|| format!("{}: writing {TOPIC_SCENE} at step {step}", self.label))
+    }
+
+    /// Adds a `foxglove.SceneUpdate` channel on `topic`.
+    fn add_scene_channel(&mut self, topic: &str) -> anyhow::Result<u16> {
+        let schema = self.channels.scene_schema;
+        self.writer
+            .add_channel(schema, topic, MESSAGE_ENCODING, &BTreeMap::new())
+            .with_context(|| format!("cannot write channel {topic}"))
     }
 
     /// Writes one `/events` line, e.g. `link up 0-1` or `window missed 0-2 (missed=3)`.

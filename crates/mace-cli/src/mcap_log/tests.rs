@@ -178,23 +178,30 @@ fn small_log() -> Vec<u8> {
             }
         }
         let c = |x: i32, y: i32| geom.cell_center_m(Cell::new(x, y));
-        let frame = SceneFrame {
+        // Robot 0 replans at step 3, robot 1 learns a region at step 4, and at step 5 every
+        // plan and the corridor are gone.
+        let start_x = if step < 3 { 2 } else { 5 };
+        let mut frame = SceneFrame {
             robots: vec![
                 RobotDraw {
                     id: 0,
                     pos_m: c(2 + step as i32, 3),
-                    path_m: vec![c(2 + step as i32, 3), c(8, 3), c(8, 8)],
-                    target_m: Some(c(8, 8)),
-                    frontiers_m: vec![c(9, 9), c(3, 12)],
-                    regions_m: vec![c(5, 10)],
                     waiting: false,
+                    plan: PlanDraw {
+                        path_m: vec![c(start_x, 3), c(8, 3), c(8, 8)],
+                        target_m: Some(c(8, 8)),
+                        frontiers_m: vec![c(9, 9), c(3, 12)],
+                        regions_m: vec![c(5, 10)],
+                    },
                 },
                 RobotDraw {
                     id: 1,
                     pos_m: c(15, 10),
                     waiting: step > 2,
-                    regions_m: vec![c(17, 2)],
-                    ..RobotDraw::default()
+                    plan: PlanDraw {
+                        regions_m: if step < 4 { vec![c(17, 2)] } else { vec![c(17, 2), c(1, 1)] },
+                        ..PlanDraw::default()
+                    },
                 },
             ],
             corridors: vec![CorridorDraw {
@@ -204,6 +211,12 @@ fn small_log() -> Vec<u8> {
             }],
             links: if step % 2 == 0 { vec![(0, 1)] } else { vec![] },
         };
+        if step == 5 {
+            frame.corridors.clear();
+            for r in &mut frame.robots {
+                r.plan = PlanDraw::default();
+            }
+        }
         log.scene(step, &frame).unwrap();
         log.metrics(
             step,
@@ -235,6 +248,9 @@ fn small_log_reads_back_with_every_crc_checked() {
         "/robot_0/belief",
         "/robot_1/belief",
         "/scene",
+        "/robot_0/plan",
+        "/robot_1/plan",
+        "/corridors",
         "/tf",
         "/events",
         "/metrics",
@@ -244,7 +260,7 @@ fn small_log_reads_back_with_every_crc_checked() {
     for m in &messages {
         let schema = match m.topic.as_str() {
             "/map/truth" | "/robot_0/belief" | "/robot_1/belief" => "foxglove.Grid",
-            "/scene" => "foxglove.SceneUpdate",
+            "/scene" | "/robot_0/plan" | "/robot_1/plan" | "/corridors" => "foxglove.SceneUpdate",
             "/tf" => "foxglove.FrameTransforms",
             "/events" => "foxglove.Log",
             "/metrics" => "mace.Metrics",
@@ -258,7 +274,8 @@ fn small_log_reads_back_with_every_crc_checked() {
         assert_eq!(m.log_time % 500_000_000, 0);
         let stamp = match m.topic.as_str() {
             "/tf" => &m.json["transforms"][0]["timestamp"],
-            "/scene" => &m.json["entities"][0]["timestamp"],
+            // A scene update that clears its topic has no entities, but always its deletion.
+            _ if m.schema_name == "foxglove.SceneUpdate" => &m.json["deletions"][0]["timestamp"],
             _ => &m.json["timestamp"],
         };
         let stamp_ns =
@@ -269,6 +286,49 @@ fn small_log_reads_back_with_every_crc_checked() {
     assert_eq!(count("/map/truth"), 1);
     assert_eq!(count("/robot_0/belief"), 2);
     assert_eq!(count("/scene"), 6);
+    let steps_of = |topic: &str| -> Vec<u64> {
+        messages.iter().filter(|m| m.topic == topic).map(|m| m.log_time / 500_000_000).collect()
+    };
+    // Written only when they change (robot 1 has drawn nothing before step 4).
+    assert_eq!(steps_of("/robot_0/plan"), [0, 3, 5]);
+    assert_eq!(steps_of("/robot_1/plan"), [0, 4, 5]);
+    assert_eq!(steps_of("/corridors"), [0, 5]);
+    let entity_ids = |m: &Decoded| -> Vec<String> {
+        let entities = m.json["entities"].as_array().unwrap();
+        entities.iter().map(|e| e["id"].as_str().unwrap().to_owned()).collect()
+    };
+    for m in messages.iter().filter(|m| m.schema_name == "foxglove.SceneUpdate") {
+        let deletions = m.json["deletions"].as_array().unwrap();
+        assert_eq!(deletions.len(), 1, "{}: the topic is cleared first", m.topic);
+        assert_eq!(deletions[0]["type"], 1, "{}: deletion of type ALL", m.topic);
+        for e in m.json["entities"].as_array().unwrap() {
+            assert_eq!(e["timestamp"], deletions[0]["timestamp"], "{}", m.topic);
+        }
+    }
+    // Every plan message is the robot's whole plan, so the latest one alone is the state.
+    let at = |topic: &str, step: u64| {
+        messages.iter().find(|m| m.topic == topic && m.log_time == step * 500_000_000).unwrap()
+    };
+    assert_eq!(
+        entity_ids(at("/robot_0/plan", 3)),
+        ["robot_0/path", "robot_0/target", "robot_0/frontiers", "robot_0/regions"]
+    );
+    assert_eq!(entity_ids(at("/robot_1/plan", 4)), ["robot_1/regions"]);
+    assert_eq!(at("/robot_1/plan", 4).json["entities"][0]["cubes"].as_array().unwrap().len(), 2);
+    assert_eq!(entity_ids(at("/corridors", 0)), ["corridor_0_1"]);
+    for topic in ["/robot_0/plan", "/robot_1/plan", "/corridors"] {
+        assert!(entity_ids(at(topic, 5)).is_empty(), "{topic} cleared at step 5");
+    }
+    let scene_ids = |m: &Decoded| -> Vec<String> {
+        m.json["entities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["id"].as_str().unwrap().to_owned())
+            .collect()
+    };
+    let first_scene = messages.iter().find(|m| m.topic == "/scene").unwrap();
+    assert_eq!(scene_ids(first_scene), ["robot_0", "robot_1", "links"]);
     assert_eq!(count("/tf"), 6);
     assert_eq!(count("/events"), 2);
     let events: Vec<(u64, &str)> = messages
@@ -286,7 +346,7 @@ fn small_log_reads_back_with_every_crc_checked() {
     assert_eq!(summary.stats.as_ref().unwrap().message_count, messages.len() as u64);
     assert!(!summary.chunk_indexes.is_empty());
     assert!(summary.chunk_indexes.iter().all(|c| c.compression == "zstd"));
-    assert_eq!(summary.channels.len(), 7);
+    assert_eq!(summary.channels.len(), 10);
     assert_eq!(summary.metadata_indexes.len(), 1);
 }
 
@@ -500,7 +560,12 @@ fn synthetic_trial(
     timed!(log.truth(0, &truth).unwrap());
     let mut beliefs_written = 0;
     let mut messages = 1;
+    let centre = |c: Cell| geom.cell_center_m(c);
+    let mut plans = vec![PlanDraw::default(); robots];
     for step in 0..steps {
+        // Corridors move every 100 steps, and a robot replans when it reaches its goal:
+        // one scene update each.
+        let mut replans = u64::from(robots >= 2 && step % 100 == 0);
         for k in 0..robots {
             // Walk one cell towards the goal (walls are ignored: this is about file size).
             if pos[k] == goal[k] {
@@ -508,6 +573,8 @@ fn synthetic_trial(
                     rng.random_range(1..side as i32 - 1),
                     rng.random_range(1..side as i32 - 1),
                 );
+                plans[k] = synthetic_plan(pos[k], goal[k], k, side, &mut rng, &centre);
+                replans += 1;
             }
             pos[k].x += (goal[k].x - pos[k].x).signum();
             pos[k].y += (goal[k].y - pos[k].y).signum();
@@ -552,42 +619,13 @@ fn synthetic_trial(
                 messages += 1;
             }
         }
-        let centre = |c: Cell| geom.cell_center_m(c);
         let frame = SceneFrame {
             robots: (0..robots)
-                .map(|k| {
-                    let steps_to_goal =
-                        (goal[k].x - pos[k].x).abs().max((goal[k].y - pos[k].y).abs());
-                    RobotDraw {
-                        id: k,
-                        pos_m: centre(pos[k]),
-                        path_m: (0..=steps_to_goal)
-                            .map(|s| {
-                                let t = f64::from(s) / f64::from(steps_to_goal.max(1));
-                                let lerp =
-                                    |a: i32, b: i32| a + (f64::from(b - a) * t).round() as i32;
-                                centre(Cell::new(
-                                    lerp(pos[k].x, goal[k].x),
-                                    lerp(pos[k].y, goal[k].y),
-                                ))
-                            })
-                            .collect(),
-                        target_m: Some(centre(goal[k])),
-                        frontiers_m: (0..25)
-                            .map(|_| {
-                                centre(Cell::new(
-                                    (pos[k].x + rng.random_range(-30..=30))
-                                        .clamp(0, side as i32 - 1),
-                                    (pos[k].y + rng.random_range(-30..=30))
-                                        .clamp(0, side as i32 - 1),
-                                ))
-                            })
-                            .collect(),
-                        regions_m: (0..6)
-                            .map(|r| centre(Cell::new(20 + 30 * r, 20 + 20 * k as i32)))
-                            .collect(),
-                        waiting: step % 50 < 5,
-                    }
+                .map(|k| RobotDraw {
+                    id: k,
+                    pos_m: centre(pos[k]),
+                    waiting: step % 50 < 5,
+                    plan: plans[k].clone(),
                 })
                 .collect(),
             corridors: if robots >= 2 {
@@ -614,11 +652,40 @@ fn synthetic_trial(
             links: frame.links.len(),
         };
         timed!(log.metrics(step, &metrics).unwrap());
-        messages += 3;
+        messages += 3 + replans;
     }
     timed!(log.finish().unwrap());
     let bytes = std::fs::metadata(path).unwrap().len();
     SyntheticReport { bytes, messages, beliefs: beliefs_written, write_s }
+}
+
+/// A plan as a real robot makes one at `pos`: a straight path to `goal`, 25 frontiers
+/// around it and 6 region points.
+fn synthetic_plan(
+    pos: Cell,
+    goal: Cell,
+    k: usize,
+    side: u32,
+    rng: &mut ChaCha8Rng,
+    centre: &impl Fn(Cell) -> [f64; 2],
+) -> PlanDraw {
+    let steps_to_goal = (goal.x - pos.x).abs().max((goal.y - pos.y).abs());
+    let lerp = |a: i32, b: i32, t: f64| a + (f64::from(b - a) * t).round() as i32;
+    let near =
+        |rng: &mut ChaCha8Rng, a: i32| (a + rng.random_range(-30..=30)).clamp(0, side as i32 - 1);
+    PlanDraw {
+        path_m: (0..=steps_to_goal)
+            .map(|s| {
+                let t = f64::from(s) / f64::from(steps_to_goal.max(1));
+                centre(Cell::new(lerp(pos.x, goal.x, t), lerp(pos.y, goal.y, t)))
+            })
+            .collect(),
+        target_m: Some(centre(goal)),
+        frontiers_m: (0..25)
+            .map(|_| centre(Cell::new(near(rng, pos.x), near(rng, pos.y))))
+            .collect(),
+        regions_m: (0..6).map(|r| centre(Cell::new(20 + 30 * r, 20 + 20 * k as i32))).collect(),
+    }
 }
 
 #[test]
@@ -665,6 +732,7 @@ fn the_shipped_layout_shows_topics_the_log_writes() {
         .into_iter()
         .map(|m| m.topic)
         .chain((0..3).map(belief_topic))
+        .chain((0..3).map(plan_topic))
         .collect();
     let panels = layout["configById"].as_object().expect("configById");
 
@@ -689,6 +757,11 @@ fn the_shipped_layout_shows_topics_the_log_writes() {
     assert_eq!(three_d["followTf"], messages::MAP_FRAME);
     for topic in three_d["topics"].as_object().unwrap().keys() {
         assert!(written.contains(topic), "3D panel shows {topic}, which no log has");
+    }
+    // The scene topics a log may write are all shown (plans for the default team of 3).
+    let scene_topics = [TOPIC_SCENE.to_owned(), TOPIC_CORRIDORS.to_owned()];
+    for topic in scene_topics.into_iter().chain((0..3).map(plan_topic)) {
+        assert_eq!(three_d["topics"][&topic]["visible"], true, "3D panel hides {topic}");
     }
     for grid in ["/map/truth", "/robot_0/belief"] {
         assert_eq!(three_d["topics"][grid]["colorField"], "value", "{grid}");

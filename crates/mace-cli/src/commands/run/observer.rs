@@ -1,15 +1,18 @@
 //! The MCAP trial log as a [`StepObserver`]: turns a running [`Trial`] into `TrialLog` calls
 //! — the true map at step 0, beliefs every [`BELIEF_EVERY_STEPS`] steps and for each member
-//! of an exchange that changed a map, and the scene, transforms, metrics and event lines
-//! every step. Cells become metres through `GridGeometry::cell_center_m`. It decides what a
-//! log holds at each [`LogDetail`], not where logs go.
+//! of an exchange that changed a map (each only when that robot's belief changed since its
+//! last belief message), and the scene, transforms, metrics and event lines every step (the
+//! writer itself writes plans and corridors only when they change). Cells become metres
+//! through `GridGeometry::cell_center_m`. It decides what a log holds at each [`LogDetail`],
+//! not where logs go.
 //!
 //! The log is written to `<name>.mcap.part` and renamed to `<name>.mcap` only when complete,
 //! so a `.mcap` file in a run directory is always a whole log.
 
 use super::manifest::LogDetail;
 use crate::mcap_log::{
-    CorridorDraw, EventLevel, MetricsFrame, RobotDraw, SceneFrame, TrialLog, TrialLogOptions,
+    CorridorDraw, EventLevel, MetricsFrame, PlanDraw, RobotDraw, SceneFrame, TrialLog,
+    TrialLogOptions,
 };
 use anyhow::Context as _;
 use mace_core::{Cell, GridGeometry};
@@ -19,7 +22,8 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-/// Every robot's belief is written at steps that are multiples of this (and at the end).
+/// Every robot's belief is written at steps that are multiples of this (and at the end),
+/// when it changed since its last belief message.
 pub const BELIEF_EVERY_STEPS: u64 = 10;
 
 /// Writes one trial's log; errors are kept and reported by [`McapObserver::finish`] (the
@@ -30,8 +34,9 @@ pub struct McapObserver {
     part: PathBuf,
     path: PathBuf,
     error: Option<anyhow::Error>,
-    /// Step of each robot's last belief message.
-    belief_written: Vec<Option<u64>>,
+    /// Length of each robot's journal when its belief was last written: the journal grows
+    /// exactly when the belief changes, so an equal length means an unchanged belief.
+    belief_journal: Vec<Option<usize>>,
     robot_coverage: Vec<f64>,
     text: String,
 }
@@ -73,7 +78,7 @@ impl McapObserver {
             part,
             path: path.to_path_buf(),
             error: None,
-            belief_written: vec![None; robot_count],
+            belief_journal: vec![None; robot_count],
             robot_coverage: Vec::with_capacity(robot_count),
             text: String::new(),
         })
@@ -105,15 +110,18 @@ impl McapObserver {
         }
     }
 
+    /// Writes the belief of every robot `k` with `which(k)`, unless it is unchanged since
+    /// its last belief message (the viewer already shows it then).
     fn beliefs(&mut self, trial: &Trial<'_>, which: impl Fn(usize) -> bool) {
         if self.detail != LogDetail::Full {
             return;
         }
         let t = trial.step_count();
         for (k, r) in trial.robots().iter().enumerate() {
-            if which(k) && self.belief_written[k] != Some(t) {
+            let journal = Some(r.journal.len());
+            if which(k) && self.belief_journal[k] != journal {
                 self.write(|log| log.belief(t, k, &r.belief));
-                self.belief_written[k] = Some(t);
+                self.belief_journal[k] = journal;
             }
         }
     }
@@ -268,9 +276,9 @@ fn describe(event: &Event, geom: &GridGeometry, out: &mut String) -> Option<Even
     Some(level)
 }
 
-/// What `/scene` shows at the trial's current step. [`LogDetail::Summary`] keeps poses,
-/// waiting flags and links; [`LogDetail::Full`] adds paths, targets, frontiers, regions and
-/// MACE corridors.
+/// What the scene topics show at the trial's current step. [`LogDetail::Summary`] keeps
+/// poses, waiting flags and links (so its logs have no plan or corridor topics);
+/// [`LogDetail::Full`] adds paths, targets, frontiers, regions and MACE corridors.
 pub fn scene_frame(trial: &Trial<'_>, detail: LogDetail) -> SceneFrame {
     let geom = trial.truth().geometry();
     let m = |c: Cell| geom.cell_center_m(c);
@@ -279,23 +287,20 @@ pub fn scene_frame(trial: &Trial<'_>, detail: LogDetail) -> SceneFrame {
         .robots()
         .iter()
         .map(|r| {
-            let mut draw = RobotDraw {
-                id: r.id,
-                pos_m: m(r.pos),
-                waiting: r.wait.is_some(),
-                ..RobotDraw::default()
-            };
+            let mut plan = PlanDraw::default();
             if full {
-                let rest = r.path.get(r.path_next..).unwrap_or_default();
-                if r.target.is_some() && !rest.is_empty() {
-                    draw.path_m =
-                        std::iter::once(r.pos).chain(rest.iter().copied()).map(m).collect();
+                // The whole path as planned, from where the robot stood when it planned,
+                // not just the part still ahead: it then changes only when the robot
+                // replans, so `/robot_<k>/plan` is rewritten that rarely (the robot's sphere on
+                // `/scene` shows how far along it the robot is).
+                if r.target.is_some() && r.path.len() > r.path_next {
+                    plan.path_m = r.path.iter().map(|&c| m(c)).collect();
                 }
-                draw.target_m = r.target.map(|t| m(t.cell));
-                draw.frontiers_m = r.last_frontiers.iter().map(|f| m(f.rep)).collect();
-                draw.regions_m = r.last_regions.iter().map(|&c| m(c)).collect();
+                plan.target_m = r.target.map(|t| m(t.cell));
+                plan.frontiers_m = r.last_frontiers.iter().map(|f| m(f.rep)).collect();
+                plan.regions_m = r.last_regions.iter().map(|&c| m(c)).collect();
             }
-            draw
+            RobotDraw { id: r.id, pos_m: m(r.pos), waiting: r.wait.is_some(), plan }
         })
         .collect();
     let n = trial.robots().len();
