@@ -216,11 +216,23 @@ pub struct GridHeader {
     pub fields: [PackedElementField; 1],
 }
 
-/// The reusable buffer for grid messages, so that writing a grid allocates nothing once it
-/// has grown to the grid's size.
+/// Cells per block of the incremental base64 update: a multiple of 3, so that each block
+/// encodes to its own 4/3 as many characters with no padding, and large enough that
+/// comparing a block costs a few vector instructions.
+const BASE64_BLOCK_CELLS: usize = 192;
+
+/// Encodes the grid messages of one topic, keeping the previous message's cells and their
+/// base64 text: a belief changes in a few places between two messages, so only the blocks
+/// of cells that differ are encoded again. Nothing is allocated once the buffers have grown
+/// to the grid's size. Use one encoder per topic (the saving comes from consecutive grids
+/// of the same robot).
 #[derive(Debug, Default)]
 pub struct GridEncoder {
+    /// The cells of the grid being encoded, in Foxglove order.
+    fresh: Vec<u8>,
+    /// The cells of the previous grid, and their base64 text.
     cells: Vec<u8>,
+    base64: Vec<u8>,
 }
 
 impl GridEncoder {
@@ -230,8 +242,8 @@ impl GridEncoder {
     /// When the header cannot be serialised (never, for these plain fields).
     ///
     /// # Complexity
-    /// `O(cells)`: one pass to map and re-order the cells, one to base64-encode them
-    /// straight into `out`.
+    /// `O(cells)`: one pass to map and re-order the cells, one to compare them with the
+    /// previous grid's, base64 for the blocks that differ, and one copy into `out`.
     pub fn truth_json(
         &mut self,
         truth: &TruthGrid,
@@ -265,7 +277,8 @@ impl GridEncoder {
         z_m: f64,
         out: &mut Vec<u8>,
     ) -> anyhow::Result<()> {
-        flip_rows_into(grid, byte, &mut self.cells);
+        flip_rows_into(grid, byte, &mut self.fresh);
+        self.update_base64()?;
         let geom = grid.geometry();
         let resolution_m = geom.resolution_m();
         let header = GridHeader {
@@ -292,14 +305,35 @@ impl GridEncoder {
             "the grid header did not serialise as a JSON object"
         );
         out.extend_from_slice(b",\"data\":\"");
-        let data_at = out.len();
-        let data_len = base64::encoded_len(self.cells.len(), true)
-            .ok_or_else(|| anyhow::anyhow!("{} cells are too many to encode", self.cells.len()))?;
-        out.resize(data_at + data_len, 0);
-        let written = base64::engine::general_purpose::STANDARD
-            .encode_slice(&self.cells, &mut out[data_at..])?;
-        out.truncate(data_at + written);
+        out.extend_from_slice(&self.base64);
         out.extend_from_slice(b"\"}");
+        Ok(())
+    }
+
+    /// Brings `base64` up to date with `fresh`, re-encoding only the blocks that differ from
+    /// `cells` (all of them when the size changed), then keeps `fresh` as `cells`.
+    fn update_base64(&mut self) -> anyhow::Result<()> {
+        let engine = &base64::engine::general_purpose::STANDARD;
+        let len = base64::encoded_len(self.fresh.len(), true)
+            .ok_or_else(|| anyhow::anyhow!("{} cells are too many to encode", self.fresh.len()))?;
+        if self.cells.len() != self.fresh.len() || self.base64.len() != len {
+            self.base64.clear();
+            self.base64.resize(len, 0);
+            engine.encode_slice(&self.fresh, &mut self.base64)?;
+        } else {
+            let text_block = BASE64_BLOCK_CELLS / 3 * 4;
+            let blocks =
+                self.fresh.chunks(BASE64_BLOCK_CELLS).zip(self.cells.chunks(BASE64_BLOCK_CELLS));
+            for (k, (new, old)) in blocks.enumerate() {
+                if new != old {
+                    // Every block but the last is whole, so block k's text starts at
+                    // k × text_block; the last one ends with the padding.
+                    let text = self.base64.get_mut(k * text_block..).unwrap_or_default();
+                    engine.encode_slice(new, text)?;
+                }
+            }
+        }
+        std::mem::swap(&mut self.fresh, &mut self.cells);
         Ok(())
     }
 }
@@ -320,11 +354,11 @@ fn belief_byte(b: Belief) -> u8 {
 }
 
 /// Writes `grid`'s cells through `byte` into `out` in Foxglove order: mace row
-/// `height - 1` (the south edge) first. `out` is cleared first and reused.
+/// `height - 1` (the south edge) first. `out` is resized to the grid and reused.
 fn flip_rows_into<T: Copy>(grid: &CoreGrid<T>, byte: impl Fn(T) -> u8, out: &mut Vec<u8>) {
-    // Sized once and filled row by row through slices, which the compiler turns into a
-    // branch-free loop; pushing cell by cell costs a capacity check each.
-    out.clear();
+    // Sized (without clearing: every byte is overwritten) and filled row by row through
+    // slices, which the compiler turns into a branch-free loop; pushing cell by cell costs a
+    // capacity check each.
     out.resize(grid.len(), 0);
     let width = grid.width() as usize;
     let rows = grid.cells().chunks_exact(width).rev();
@@ -1001,6 +1035,42 @@ mod tests {
         assert!(v["data"].as_str().unwrap().ends_with('='));
         assert_eq!(v["timestamp"]["nsec"], 3);
         assert_eq!(v.as_object().unwrap().len(), 9, "the eight header fields and data");
+    }
+
+    #[test]
+    fn incremental_base64_equals_a_fresh_encoding() {
+        use rand::Rng as _;
+        use rand_chacha::rand_core::SeedableRng as _;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut enc = GridEncoder::default();
+        // Sizes that are and are not multiples of 3 and of a block, and changes of size.
+        for (w, h) in [(7, 5), (31, 29), (64, 3), (31, 29), (200, 9)] {
+            let geom = GridGeometry::new(w, h, 0.5, [1.0, 2.0]).unwrap();
+            let mut belief = BeliefGrid::unknown(geom);
+            for round in 0..12 {
+                // None, one (first or last cell) or many changed cells.
+                let changes = [0, 1, 1, geom.len() / 7][round % 4];
+                for c in 0..changes {
+                    let i = match (round, c) {
+                        (1, _) => 0,
+                        (2, _) => geom.len() - 1,
+                        _ => rng.random_range(0..geom.len()),
+                    };
+                    let b =
+                        [Belief::Free, Belief::Occupied, Belief::Unknown][rng.random_range(0..3)];
+                    belief.set(i, b);
+                }
+                let (mut fresh, mut incremental) = (Vec::new(), Vec::new());
+                let time = Time::from_ns(round as u64);
+                GridEncoder::default().belief_json(&belief, time, &mut fresh).unwrap();
+                enc.belief_json(&belief, time, &mut incremental).unwrap();
+                assert_eq!(
+                    String::from_utf8(incremental).unwrap(),
+                    String::from_utf8(fresh).unwrap(),
+                    "{w} x {h}, round {round}"
+                );
+            }
+        }
     }
 
     #[test]

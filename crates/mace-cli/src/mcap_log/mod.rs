@@ -107,8 +107,9 @@ struct Channels {
 /// One trial's MCAP log, written message by message, finished with [`TrialLog::finish`].
 ///
 /// Every method that writes names the log (its file name) and the topic in its error.
-/// Writing allocates little: grids go through reused buffers, and each message is
-/// serialised into one reused buffer before the MCAP writer copies it into its chunk.
+/// Writing allocates little: grids go through reused buffers (each robot's belief is
+/// encoded against its previous one, see `GridEncoder`), and each message is serialised
+/// into one reused buffer before the MCAP writer copies it into its chunk.
 pub struct TrialLog<W: Write + Seek> {
     writer: mcap::Writer<W>,
     /// Names the log in errors, usually its path.
@@ -117,7 +118,8 @@ pub struct TrialLog<W: Write + Seek> {
     channels: Channels,
     /// Next sequence number, by channel id.
     sequences: BTreeMap<u16, u32>,
-    grids: GridEncoder,
+    /// One encoder per belief topic, by robot: each keeps its robot's previous belief.
+    beliefs: Vec<GridEncoder>,
     json: Vec<u8>,
     style: SceneStyle,
     /// What each robot's plan topic shows now (nothing before its first message).
@@ -224,7 +226,7 @@ impl<W: Write + Seek> TrialLog<W> {
             step_ns: step_ns as u64,
             channels,
             sequences: BTreeMap::new(),
-            grids: GridEncoder::default(),
+            beliefs: (0..robot_count).map(|_| GridEncoder::default()).collect(),
             json: Vec::new(),
             style: SceneStyle { cell_m: options.cell_size_m },
             plans_shown: vec![PlanDraw::default(); robot_count],
@@ -244,7 +246,7 @@ impl<W: Write + Seek> TrialLog<W> {
     pub fn truth(&mut self, step: u64, truth: &TruthGrid) -> anyhow::Result<()> {
         let time = Time::from_ns(self.time_ns(step));
         self.json.clear();
-        self.grids
+        GridEncoder::default()
             .truth_json(truth, time, &mut self.json)
             .and_then(|()| self.emit(self.channels.truth, step))
             .with_context(|| format!("{}: writing {TOPIC_TRUTH} at step {step}", self.label))
@@ -256,8 +258,9 @@ impl<W: Write + Seek> TrialLog<W> {
     /// When `robot` is not below the robot count given at creation, or on a write failure.
     ///
     /// # Complexity
-    /// `O(cells)`; encoding a 250 x 250 grid takes about 0.2 ms in a release build, before
-    /// zstd compresses it with its chunk.
+    /// `O(cells)`: the cells are mapped and compared with this robot's previous belief, and
+    /// only the blocks that differ are base64-encoded again; zstd then compresses the
+    /// message with its chunk (consecutive beliefs of a robot cost it little).
     pub fn belief(&mut self, step: u64, robot: usize, belief: &BeliefGrid) -> anyhow::Result<()> {
         let label = &self.label;
         let Some(&channel) = self.channels.beliefs.get(robot) else {
@@ -268,7 +271,7 @@ impl<W: Write + Seek> TrialLog<W> {
         };
         let time = Time::from_ns(self.time_ns(step));
         self.json.clear();
-        self.grids
+        self.beliefs[robot]
             .belief_json(belief, time, &mut self.json)
             .and_then(|()| self.emit(channel, step))
             .with_context(|| {
