@@ -38,6 +38,87 @@ pub const GRID_FIELD: &str = "value";
 /// `foxglove.NumericType.UINT8`.
 const NUMERIC_UINT8: u8 = 1;
 
+/// Appends the JSON of `value` to `out`, with [`ShortFloats`] for its numbers.
+///
+/// # Errors
+/// When `value` cannot be serialised (never, for the message types here).
+pub fn write_json<T: Serialize + ?Sized>(out: &mut Vec<u8>, value: &T) -> serde_json::Result<()> {
+    let mut serializer = serde_json::Serializer::with_formatter(out, ShortFloats);
+    value.serialize(&mut serializer)
+}
+
+/// serde_json's compact output, except that a float that is exactly a whole number of
+/// thousandths (below 1e9 in size) is written by a short integer path instead of the
+/// general shortest-representation algorithm. Scenes are made of such numbers (cell centres
+/// like `123.5` on metre grids, sizes, heights, colour channels, `0` and `1` of quaternions),
+/// and formatting floats was the largest cost of writing them. The text parses back to the
+/// same `f64`: both it and the `f64` are the value `n / 1000` correctly rounded. Other
+/// floats take serde_json's own path.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShortFloats;
+
+impl serde_json::ser::Formatter for ShortFloats {
+    fn write_f64<W: ?Sized + std::io::Write>(
+        &mut self,
+        writer: &mut W,
+        value: f64,
+    ) -> std::io::Result<()> {
+        let mut text = [0u8; 24];
+        match thousandths(value, &mut text) {
+            Some(len) => writer.write_all(&text[..len]),
+            None => serde_json::ser::CompactFormatter.write_f64(writer, value),
+        }
+    }
+}
+
+/// Writes `value` as `[-]int.frac` into `text` when it is exactly `n / 1000` (in `f64`) with
+/// `|value| < 1e9`, dropping trailing zeros of the fraction but keeping one digit; returns
+/// the length, or `None` for any other value (NaN and infinities included).
+fn thousandths(value: f64, text: &mut [u8; 24]) -> Option<usize> {
+    // Also turns away NaN and the infinities.
+    if !value.is_finite() || value.abs() >= 1e9 {
+        return None;
+    }
+    // Rounded by adding a half and truncating (`f64::round` is a library call on baseline
+    // x86-64); an off-by-one at a tie is harmless, since the check below rejects any `n`
+    // that is not exactly the value.
+    let n = (value.abs() * 1000.0 + 0.5) as u64;
+    if n as f64 / 1000.0 != value.abs() {
+        return None;
+    }
+    let (whole, mut frac) = (n / 1000, n % 1000);
+    let mut digits = 3;
+    while digits > 1 && frac % 10 == 0 {
+        frac /= 10;
+        digits -= 1;
+    }
+    // Written backwards from the end of the buffer: fraction, point, whole part, sign.
+    let mut at = text.len();
+    for _ in 0..digits {
+        at -= 1;
+        text[at] = b'0' + (frac % 10) as u8;
+        frac /= 10;
+    }
+    at -= 1;
+    text[at] = b'.';
+    let mut rest = whole;
+    loop {
+        at -= 1;
+        text[at] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        if rest == 0 {
+            break;
+        }
+    }
+    if value.is_sign_negative() {
+        at -= 1;
+        text[at] = b'-';
+    }
+    let len = text.len() - at;
+    text.copy_within(at.., 0);
+    Some(len)
+}
+
 /// A timestamp: whole seconds and nanoseconds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Time {
@@ -296,7 +377,7 @@ impl GridEncoder {
             }],
         };
         let start = out.len();
-        serde_json::to_writer(&mut *out, &header)?;
+        write_json(out, &header)?;
         // serde_json closes a struct with `}` and nothing after it: reopen the object and
         // append the data field by hand. The standard base64 alphabet (letters, digits,
         // `+`, `/`, `=`) needs no escaping in a JSON string.
@@ -1069,6 +1150,49 @@ mod tests {
                     String::from_utf8(fresh).unwrap(),
                     "{w} x {h}, round {round}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn short_floats_parse_back_to_the_same_value() {
+        use rand::Rng as _;
+        use rand_chacha::rand_core::SeedableRng as _;
+        let text = |v: f64| {
+            let mut out = Vec::new();
+            write_json(&mut out, &v).unwrap();
+            String::from_utf8(out).unwrap()
+        };
+        // The fast path, as serde_json itself would write these.
+        for (v, want) in [
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
+            (0.5, "0.5"),
+            (123.5, "123.5"),
+            (-7.25, "-7.25"),
+            (0.12, "0.12"),
+            (0.001, "0.001"),
+            (999_999_999.999, "999999999.999"),
+        ] {
+            assert_eq!(text(v), want, "{v}");
+            assert_eq!(text(v), serde_json::to_string(&v).unwrap(), "{v}");
+        }
+        // Other values fall back to serde_json's own text.
+        for v in [0.0001, 1.0 / 3.0, 1e9, 1e300, -2.5e-8, 0.1 + 0.2] {
+            assert_eq!(text(v), serde_json::to_string(&v).unwrap(), "{v}");
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..20_000 {
+            let n: i64 = rng.random_range(-2_000_000_000_000..2_000_000_000_000);
+            let scale = [1.0, 10.0, 100.0, 1000.0, 20.0, 1e4][rng.random_range(0..6)];
+            for v in [n as f64 / scale, n as f64 / scale * 0.05 + 0.025, rng.random::<f64>()] {
+                // Rust's parser is correctly rounded (serde_json's may be off by one ulp
+                // without its `float_roundtrip` feature).
+                let back: f64 = text(v).parse().unwrap();
+                assert_eq!(back.to_bits(), v.to_bits(), "{v} written as {}", text(v));
+                // And it is the very text serde_json writes: the shortest that parses back.
+                assert_eq!(text(v), serde_json::to_string(&v).unwrap(), "{v}");
             }
         }
     }

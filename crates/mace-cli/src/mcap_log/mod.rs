@@ -304,10 +304,10 @@ impl<W: Write + Seek> TrialLog<W> {
             }
             let update = messages::scene_update(frame, time, &self.style)?;
             self.json.clear();
-            serde_json::to_writer(&mut self.json, &update)?;
+            messages::write_json(&mut self.json, &update)?;
             self.emit(self.channels.scene, step)?;
             self.json.clear();
-            serde_json::to_writer(&mut self.json, &messages::frame_transforms(frame, time))?;
+            messages::write_json(&mut self.json, &messages::frame_transforms(frame, time))?;
             self.emit(self.channels.tf, step)?;
             for robot in &frame.robots {
                 if self.plans_shown[robot.id] == robot.plan {
@@ -323,7 +323,7 @@ impl<W: Write + Seek> TrialLog<W> {
                 };
                 self.json.clear();
                 let update = messages::plan_update(robot, time, &self.style);
-                serde_json::to_writer(&mut self.json, &update)?;
+                messages::write_json(&mut self.json, &update)?;
                 self.emit(channel, step)?;
                 self.plans_shown[robot.id].clone_from(&robot.plan);
             }
@@ -338,7 +338,7 @@ impl<W: Write + Seek> TrialLog<W> {
                 };
                 self.json.clear();
                 let update = messages::corridors_update(&frame.corridors, time, &self.style);
-                serde_json::to_writer(&mut self.json, &update)?;
+                messages::write_json(&mut self.json, &update)?;
                 self.emit(channel, step)?;
                 self.corridors_shown.clone_from(&frame.corridors);
             }
@@ -362,7 +362,7 @@ impl<W: Write + Seek> TrialLog<W> {
     pub fn event(&mut self, step: u64, level: EventLevel, text: &str) -> anyhow::Result<()> {
         let time = Time::from_ns(self.time_ns(step));
         self.json.clear();
-        serde_json::to_writer(&mut self.json, &LogMsg::new(time, level, text))
+        messages::write_json(&mut self.json, &LogMsg::new(time, level, text))
             .map_err(anyhow::Error::from)
             .and_then(|()| self.emit(self.channels.events, step))
             .with_context(|| format!("{}: writing {TOPIC_EVENTS} at step {step}", self.label))
@@ -381,7 +381,7 @@ impl<W: Write + Seek> TrialLog<W> {
             Err(anyhow::anyhow!("coverage {bad} is not a fraction in [0, 1]"))
         } else {
             self.json.clear();
-            serde_json::to_writer(&mut self.json, &MetricsMsg::new(time, step, frame))
+            messages::write_json(&mut self.json, &MetricsMsg::new(time, step, frame))
                 .map_err(anyhow::Error::from)
                 .and_then(|()| self.emit(self.channels.metrics, step))
         };
