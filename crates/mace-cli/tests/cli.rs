@@ -352,8 +352,8 @@ fn shared_schemas() -> Option<PathBuf> {
 /// Reads an MCAP log with every CRC checked and validates each message against its embedded
 /// schema and, for Foxglove types, against Foxglove's published schema when available.
 /// Returns the number of messages per topic, the entity ids of every scene topic (`/scene`,
-/// `/robot_<k>/plan`, `/corridors`; e.g. `robot_0/path`, `corridor_0_1`) and the `/events`
-/// lines.
+/// `/robot_<k>/plan`, `/robot_<k>/frontiers`, `/corridors`; e.g. `robot_0/path`,
+/// `corridor_0_1`) and the `/events` lines.
 fn check_mcap(path: &Path, schemas: Option<&Path>) -> LogContents {
     use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
     use std::io::Read as _;
@@ -516,6 +516,7 @@ fn run_writes_every_output() {
             "/scene",
             "/robot_0/plan",
             "/robot_2/plan",
+            "/robot_1/frontiers",
             "/tf",
             "/events",
             "/metrics",

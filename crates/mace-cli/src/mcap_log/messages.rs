@@ -450,7 +450,8 @@ fn flip_rows_into<T: Copy>(grid: &CoreGrid<T>, byte: impl Fn(T) -> u8, out: &mut
     }
 }
 
-/// What one robot plans, as `/robot_<k>/plan` draws it. Positions are world metres in the map frame
+/// What one robot plans and knows of the unexplored space, as `/robot_<k>/plan` (path and
+/// target) and `/robot_<k>/frontiers` (frontiers and regions) draw it. Positions are world metres in the map frame
 /// (cell centres from [`mace_core::GridGeometry::cell_center_m`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PlanDraw {
@@ -465,7 +466,7 @@ pub struct PlanDraw {
 }
 
 /// One robot as drawn at one step: its pose and state on `/scene`, its plan on
-/// `/robot_<k>/plan`.
+/// `/robot_<k>/plan` and `/robot_<k>/frontiers`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RobotDraw {
     /// Robot id (colour and entity ids follow it).
@@ -489,7 +490,8 @@ pub struct CorridorDraw {
     pub points_m: Vec<[f64; 2]>,
 }
 
-/// Everything `/scene`, `/tf`, the plan topics and `/corridors` show at one step.
+/// Everything `/scene`, `/tf`, the plan and frontier topics and `/corridors` show at one
+/// step.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneFrame {
     /// Every robot.
@@ -739,20 +741,72 @@ pub fn scene_update(
     Ok(SceneUpdate { deletions: delete_all(time), entities })
 }
 
-/// Builds robot `robot.id`'s `/robot_<k>/plan` update at `time`: what changes only when
-/// the robot replans.
+/// Builds robot `robot.id`'s `/robot_<k>/plan` update at `time`: its path
+/// (`robot_<k>/path`) and target (`robot_<k>/target`), which change when it replans.
 ///
 /// Like `/scene`, the update deletes every entity of its topic first and then adds the
-/// whole current plan (`robot_<k>/path`, `robot_<k>/target`, `robot_<k>/frontiers`,
-/// `robot_<k>/regions`, each only when there is something to draw), so the latest message
-/// alone is the state: a viewer that seeks shows the right plan without replaying earlier
-/// messages.
+/// topic's whole current content (each entity only when there is something to draw), so
+/// the latest message alone is the state: a viewer that seeks shows the right plan without
+/// replaying earlier messages.
 ///
 /// # Complexity
-/// `O(points of the plan)`.
+/// `O(path points)`.
 pub fn plan_update(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneUpdate {
-    let mut entities = Vec::with_capacity(4);
-    push_plan(&mut entities, robot, time, style);
+    let cell = style.cell_m;
+    let color = robot_color(robot.id);
+    let plan = &robot.plan;
+    let mut entities = Vec::with_capacity(2);
+    if plan.path_m.len() >= 2 {
+        let mut e = SceneEntity::new(format!("robot_{}/path", robot.id), time);
+        e.lines.push(line(LINE_STRIP, &plan.path_m, PATH_Z_CELLS * cell, 2.0, color));
+        entities.push(e);
+    }
+    if let Some(target) = plan.target_m {
+        let mut e = SceneEntity::new(format!("robot_{}/target", robot.id), time);
+        e.cylinders.push(CylinderPrimitive {
+            pose: Pose::at(Vector3::at(target, 0.15 * cell)),
+            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.3 * cell },
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: color.alpha(0.7),
+        });
+        entities.push(e);
+    }
+    SceneUpdate { deletions: delete_all(time), entities }
+}
+
+/// Builds robot `robot.id`'s `/robot_<k>/frontiers` update at `time`: the frontier
+/// representatives (`robot_<k>/frontiers`) and region points (`robot_<k>/regions`) it
+/// knows, which change less often than its path; the whole content after deleting the
+/// topic's entities, as [`plan_update`].
+///
+/// # Complexity
+/// `O(frontiers + regions)`.
+pub fn frontiers_update(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneUpdate {
+    let cell = style.cell_m;
+    let color = robot_color(robot.id);
+    let plan = &robot.plan;
+    let mut entities = Vec::with_capacity(2);
+    if !plan.frontiers_m.is_empty() {
+        let mut e = SceneEntity::new(format!("robot_{}/frontiers", robot.id), time);
+        let c = color.lighten(0.35).alpha(0.9);
+        e.spheres.extend(plan.frontiers_m.iter().map(|&p| SizedPrimitive {
+            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
+            size: Vector3::splat(1.2 * cell),
+            color: c,
+        }));
+        entities.push(e);
+    }
+    if !plan.regions_m.is_empty() {
+        let mut e = SceneEntity::new(format!("robot_{}/regions", robot.id), time);
+        let c = color.alpha(0.45);
+        e.cubes.extend(plan.regions_m.iter().map(|&p| SizedPrimitive {
+            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
+            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.5 * cell },
+            color: c,
+        }));
+        entities.push(e);
+    }
     SceneUpdate { deletions: delete_all(time), entities }
 }
 
@@ -818,49 +872,6 @@ fn robot_body(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneEntity 
     }
     body.metadata.push(KeyValuePair { key: "waiting".into(), value: robot.waiting.to_string() });
     body
-}
-
-fn push_plan(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, style: &SceneStyle) {
-    let cell = style.cell_m;
-    let color = robot_color(robot.id);
-    let plan = &robot.plan;
-    let prefix = format!("robot_{}", robot.id);
-    if plan.path_m.len() >= 2 {
-        let mut e = SceneEntity::new(format!("{prefix}/path"), time);
-        e.lines.push(line(LINE_STRIP, &plan.path_m, PATH_Z_CELLS * cell, 2.0, color));
-        entities.push(e);
-    }
-    if let Some(target) = plan.target_m {
-        let mut e = SceneEntity::new(format!("{prefix}/target"), time);
-        e.cylinders.push(CylinderPrimitive {
-            pose: Pose::at(Vector3::at(target, 0.15 * cell)),
-            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.3 * cell },
-            bottom_scale: 1.0,
-            top_scale: 1.0,
-            color: color.alpha(0.7),
-        });
-        entities.push(e);
-    }
-    if !plan.frontiers_m.is_empty() {
-        let mut e = SceneEntity::new(format!("{prefix}/frontiers"), time);
-        let c = color.lighten(0.35).alpha(0.9);
-        e.spheres.extend(plan.frontiers_m.iter().map(|&p| SizedPrimitive {
-            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
-            size: Vector3::splat(1.2 * cell),
-            color: c,
-        }));
-        entities.push(e);
-    }
-    if !plan.regions_m.is_empty() {
-        let mut e = SceneEntity::new(format!("{prefix}/regions"), time);
-        let c = color.alpha(0.45);
-        e.cubes.extend(plan.regions_m.iter().map(|&p| SizedPrimitive {
-            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
-            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.5 * cell },
-            color: c,
-        }));
-        entities.push(e);
-    }
 }
 
 fn line(
@@ -1266,17 +1277,22 @@ mod tests {
         let style = SceneStyle { cell_m: 1.0 };
         let f = frame();
         let update = plan_update(&f.robots[0], Time::from_ns(5), &style);
-        assert_eq!(
-            ids(&update),
-            ["robot_0/path", "robot_0/target", "robot_0/frontiers", "robot_0/regions"]
-        );
+        assert_eq!(ids(&update), ["robot_0/path", "robot_0/target"]);
         assert_eq!(update.deletions[0].kind, DELETE_ALL);
         assert_eq!(update.entities[0].lines[0].points.len(), 3);
-        assert_eq!(update.entities[2].spheres.len(), 2);
-        // A robot without a plan clears its topic.
-        let cleared = plan_update(&f.robots[1], Time::from_ns(6), &style);
-        assert!(cleared.entities.is_empty());
-        assert_eq!(cleared.deletions.len(), 1);
+        let known = frontiers_update(&f.robots[0], Time::from_ns(5), &style);
+        assert_eq!(ids(&known), ["robot_0/frontiers", "robot_0/regions"]);
+        assert_eq!(known.deletions[0].kind, DELETE_ALL);
+        assert_eq!(known.entities[0].spheres.len(), 2);
+        assert_eq!(known.entities[1].cubes.len(), 1);
+        // A robot without a plan clears its topics.
+        for cleared in [
+            plan_update(&f.robots[1], Time::from_ns(6), &style),
+            frontiers_update(&f.robots[1], Time::from_ns(6), &style),
+        ] {
+            assert!(cleared.entities.is_empty());
+            assert_eq!(cleared.deletions.len(), 1);
+        }
         let corridors = corridors_update(&f.corridors, Time::from_ns(5), &style);
         assert_eq!(ids(&corridors), ["corridor_0_1"]);
         assert_eq!(corridors.entities[0].spheres.len(), 2);

@@ -9,7 +9,8 @@
 //! | `/map/truth`        | `foxglove.Grid`            | once, at step 0                  |
 //! | `/robot_<k>/belief` | `foxglove.Grid`            | when the caller asks             |
 //! | `/scene`            | `foxglove.SceneUpdate`     | with every [`TrialLog::scene`]   |
-//! | `/robot_<k>/plan`   | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when robot `k`'s plan changed |
+//! | `/robot_<k>/plan`   | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when robot `k`'s path or target changed |
+//! | `/robot_<k>/frontiers` | `foxglove.SceneUpdate`  | by [`TrialLog::scene`] when robot `k`'s frontiers or regions changed |
 //! | `/corridors`        | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when the corridors changed |
 //! | `/tf`               | `foxglove.FrameTransforms` | with every [`TrialLog::scene`]   |
 //! | `/events`           | `foxglove.Log`             | per event                        |
@@ -19,10 +20,11 @@
 //! message written for step `s` are `s × step_duration_s`. The writer knows nothing of the
 //! simulation; callers hand it plain grids and [`SceneFrame`]s. It does not decide how often
 //! beliefs are written, which is the caller's trade between file size and detail. It does
-//! leave out plan and corridor messages that would repeat the topic's previous one: paths,
-//! frontiers, regions and corridors are most of a scene's bytes and change only when a robot
-//! replans or a window is scheduled, while robots move every step. A plan or corridor topic
-//! is added to the file with its first message, so a log that never draws them (a summary
+//! leave out plan, frontier and corridor messages that would repeat the topic's previous
+//! one: paths, frontiers, regions and corridors are most of a scene's bytes and change only
+//! when a robot replans or a window is scheduled, while robots move every step (and paths
+//! change about twice as often as frontiers, hence their separate topics). These topics are
+//! added to the file with their first message, so a log that never draws them (a summary
 //! log) does not list them.
 
 mod messages;
@@ -58,9 +60,35 @@ pub fn belief_topic(k: usize) -> String {
     format!("/robot_{k}/belief")
 }
 
-/// Topic of robot `k`'s plan: path, target, frontiers and regions.
+/// Topic of robot `k`'s plan: path and target.
 pub fn plan_topic(k: usize) -> String {
     format!("/robot_{k}/plan")
+}
+
+/// Topic of the frontiers and regions robot `k` knows.
+pub fn frontiers_topic(k: usize) -> String {
+    format!("/robot_{k}/frontiers")
+}
+
+/// A scene topic written only when its content changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum SlowTopic {
+    /// `/robot_<k>/plan`.
+    Plan(usize),
+    /// `/robot_<k>/frontiers`.
+    Frontiers(usize),
+    /// `/corridors`.
+    Corridors,
+}
+
+impl SlowTopic {
+    fn name(self) -> String {
+        match self {
+            SlowTopic::Plan(k) => plan_topic(k),
+            SlowTopic::Frontiers(k) => frontiers_topic(k),
+            SlowTopic::Corridors => TOPIC_CORRIDORS.to_owned(),
+        }
+    }
 }
 
 /// Message encoding of every channel (MCAP well-known value).
@@ -93,11 +121,9 @@ struct Channels {
     truth: u16,
     beliefs: Vec<u16>,
     scene: u16,
-    /// Each robot's plan channel, added with its first message.
-    plans: Vec<Option<u16>>,
-    /// The corridors' channel, added with its first message.
-    corridors: Option<u16>,
-    /// Schema id of `foxglove.SceneUpdate`, for adding the channels above.
+    /// The channels of the slow scene topics, each added with its first message.
+    slow: BTreeMap<SlowTopic, u16>,
+    /// Schema id of `foxglove.SceneUpdate`, for adding those.
     scene_schema: u16,
     tf: u16,
     events: u16,
@@ -122,7 +148,8 @@ pub struct TrialLog<W: Write + Seek> {
     beliefs: Vec<GridEncoder>,
     json: Vec<u8>,
     style: SceneStyle,
-    /// What each robot's plan topic shows now (nothing before its first message).
+    /// What each robot's plan and frontier topics show now (nothing before their first
+    /// message).
     plans_shown: Vec<PlanDraw>,
     /// What `/corridors` shows now.
     corridors_shown: Vec<CorridorDraw>,
@@ -213,8 +240,7 @@ impl<W: Write + Seek> TrialLog<W> {
                 .map(|k| channel(grid, &belief_topic(k)))
                 .collect::<anyhow::Result<_>>()?,
             scene: channel(scene, TOPIC_SCENE)?,
-            plans: vec![None; robot_count],
-            corridors: None,
+            slow: BTreeMap::new(),
             scene_schema: scene,
             tf: channel(tf, TOPIC_TF)?,
             events: channel(log, TOPIC_EVENTS)?,
@@ -279,11 +305,12 @@ impl<W: Write + Seek> TrialLog<W> {
             })
     }
 
-    /// Writes `/scene` for `frame` and `/tf` with each robot's frame, then
-    /// `/robot_<k>/plan` for each robot whose plan differs from what that topic shows, and
-    /// `/corridors` when the corridors differ from what it shows (before a topic's first
-    /// message it shows nothing, so empty plans are never written). A robot missing from
-    /// `frame` keeps its plan on screen.
+    /// Writes `/scene` for `frame` and `/tf` with each robot's frame, then, for each robot,
+    /// `/robot_<k>/plan` when its path or target and `/robot_<k>/frontiers` when its
+    /// frontiers or regions differ from what that topic shows, and `/corridors` when the
+    /// corridors differ from what it shows. Before a topic's first message it shows
+    /// nothing, so empty plans are never written; a robot missing from `frame` keeps its
+    /// plan on screen.
     ///
     /// # Errors
     /// When a link or corridor names a robot that is not in the frame, when a robot id is
@@ -310,36 +337,25 @@ impl<W: Write + Seek> TrialLog<W> {
             messages::write_json(&mut self.json, &messages::frame_transforms(frame, time))?;
             self.emit(self.channels.tf, step)?;
             for robot in &frame.robots {
-                if self.plans_shown[robot.id] == robot.plan {
-                    continue;
+                let (shown, plan) = (&self.plans_shown[robot.id], &robot.plan);
+                let route = shown.path_m != plan.path_m || shown.target_m != plan.target_m;
+                let known =
+                    shown.frontiers_m != plan.frontiers_m || shown.regions_m != plan.regions_m;
+                if route {
+                    let update = messages::plan_update(robot, time, &self.style);
+                    self.write_slow(SlowTopic::Plan(robot.id), &update, step)?;
                 }
-                let channel = match self.channels.plans[robot.id] {
-                    Some(channel) => channel,
-                    None => {
-                        let channel = self.add_scene_channel(&plan_topic(robot.id))?;
-                        self.channels.plans[robot.id] = Some(channel);
-                        channel
-                    }
-                };
-                self.json.clear();
-                let update = messages::plan_update(robot, time, &self.style);
-                messages::write_json(&mut self.json, &update)?;
-                self.emit(channel, step)?;
-                self.plans_shown[robot.id].clone_from(&robot.plan);
+                if known {
+                    let update = messages::frontiers_update(robot, time, &self.style);
+                    self.write_slow(SlowTopic::Frontiers(robot.id), &update, step)?;
+                }
+                if route || known {
+                    self.plans_shown[robot.id].clone_from(plan);
+                }
             }
             if self.corridors_shown != frame.corridors {
-                let channel = match self.channels.corridors {
-                    Some(channel) => channel,
-                    None => {
-                        let channel = self.add_scene_channel(TOPIC_CORRIDORS)?;
-                        self.channels.corridors = Some(channel);
-                        channel
-                    }
-                };
-                self.json.clear();
                 let update = messages::corridors_update(&frame.corridors, time, &self.style);
-                messages::write_json(&mut self.json, &update)?;
-                self.emit(channel, step)?;
+                self.write_slow(SlowTopic::Corridors, &update, step)?;
                 self.corridors_shown.clone_from(&frame.corridors);
             }
             Ok(())
@@ -347,12 +363,33 @@ impl<W: Write + Seek> TrialLog<W> {
         result.with_context(|| format!("{}: writing {TOPIC_SCENE} at step {step}", self.label))
     }
 
-    /// Adds a `foxglove.SceneUpdate` channel on `topic`.
-    fn add_scene_channel(&mut self, topic: &str) -> anyhow::Result<u16> {
-        let schema = self.channels.scene_schema;
-        self.writer
-            .add_channel(schema, topic, MESSAGE_ENCODING, &BTreeMap::new())
-            .with_context(|| format!("cannot write channel {topic}"))
+    /// Writes `update` on the slow scene topic `topic`, adding its channel the first time.
+    fn write_slow(
+        &mut self,
+        topic: SlowTopic,
+        update: &messages::SceneUpdate,
+        step: u64,
+    ) -> anyhow::Result<()> {
+        let channel = match self.channels.slow.get(&topic) {
+            Some(&channel) => channel,
+            None => {
+                let name = topic.name();
+                let channel = self
+                    .writer
+                    .add_channel(
+                        self.channels.scene_schema,
+                        &name,
+                        MESSAGE_ENCODING,
+                        &BTreeMap::new(),
+                    )
+                    .with_context(|| format!("cannot write channel {name}"))?;
+                self.channels.slow.insert(topic, channel);
+                channel
+            }
+        };
+        self.json.clear();
+        messages::write_json(&mut self.json, update)?;
+        self.emit(channel, step)
     }
 
     /// Writes one `/events` line, e.g. `link up 0-1` or `window missed 0-2 (missed=3)`.

@@ -249,7 +249,8 @@ fn small_log_reads_back_with_every_crc_checked() {
         "/robot_1/belief",
         "/scene",
         "/robot_0/plan",
-        "/robot_1/plan",
+        "/robot_0/frontiers",
+        "/robot_1/frontiers",
         "/corridors",
         "/tf",
         "/events",
@@ -260,7 +261,8 @@ fn small_log_reads_back_with_every_crc_checked() {
     for m in &messages {
         let schema = match m.topic.as_str() {
             "/map/truth" | "/robot_0/belief" | "/robot_1/belief" => "foxglove.Grid",
-            "/scene" | "/robot_0/plan" | "/robot_1/plan" | "/corridors" => "foxglove.SceneUpdate",
+            "/scene" | "/robot_0/plan" | "/robot_0/frontiers" | "/robot_1/frontiers"
+            | "/corridors" => "foxglove.SceneUpdate",
             "/tf" => "foxglove.FrameTransforms",
             "/events" => "foxglove.Log",
             "/metrics" => "mace.Metrics",
@@ -289,9 +291,11 @@ fn small_log_reads_back_with_every_crc_checked() {
     let steps_of = |topic: &str| -> Vec<u64> {
         messages.iter().filter(|m| m.topic == topic).map(|m| m.log_time / 500_000_000).collect()
     };
-    // Written only when they change (robot 1 has drawn nothing before step 4).
+    // Written only when they change; robot 1 never has a path or target, so it has no
+    // plan topic at all.
     assert_eq!(steps_of("/robot_0/plan"), [0, 3, 5]);
-    assert_eq!(steps_of("/robot_1/plan"), [0, 4, 5]);
+    assert_eq!(steps_of("/robot_0/frontiers"), [0, 5]);
+    assert_eq!(steps_of("/robot_1/frontiers"), [0, 4, 5]);
     assert_eq!(steps_of("/corridors"), [0, 5]);
     let entity_ids = |m: &Decoded| -> Vec<String> {
         let entities = m.json["entities"].as_array().unwrap();
@@ -309,26 +313,17 @@ fn small_log_reads_back_with_every_crc_checked() {
     let at = |topic: &str, step: u64| {
         messages.iter().find(|m| m.topic == topic && m.log_time == step * 500_000_000).unwrap()
     };
-    assert_eq!(
-        entity_ids(at("/robot_0/plan", 3)),
-        ["robot_0/path", "robot_0/target", "robot_0/frontiers", "robot_0/regions"]
-    );
-    assert_eq!(entity_ids(at("/robot_1/plan", 4)), ["robot_1/regions"]);
-    assert_eq!(at("/robot_1/plan", 4).json["entities"][0]["cubes"].as_array().unwrap().len(), 2);
+    assert_eq!(entity_ids(at("/robot_0/plan", 3)), ["robot_0/path", "robot_0/target"]);
+    assert_eq!(entity_ids(at("/robot_0/frontiers", 0)), ["robot_0/frontiers", "robot_0/regions"]);
+    assert_eq!(entity_ids(at("/robot_1/frontiers", 4)), ["robot_1/regions"]);
+    let regions = &at("/robot_1/frontiers", 4).json["entities"][0]["cubes"];
+    assert_eq!(regions.as_array().unwrap().len(), 2);
     assert_eq!(entity_ids(at("/corridors", 0)), ["corridor_0_1"]);
-    for topic in ["/robot_0/plan", "/robot_1/plan", "/corridors"] {
+    for topic in ["/robot_0/plan", "/robot_0/frontiers", "/robot_1/frontiers", "/corridors"] {
         assert!(entity_ids(at(topic, 5)).is_empty(), "{topic} cleared at step 5");
     }
-    let scene_ids = |m: &Decoded| -> Vec<String> {
-        m.json["entities"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|e| e["id"].as_str().unwrap().to_owned())
-            .collect()
-    };
-    let first_scene = messages.iter().find(|m| m.topic == "/scene").unwrap();
-    assert_eq!(scene_ids(first_scene), ["robot_0", "robot_1", "links"]);
+    assert_eq!(entity_ids(at("/scene", 0)), ["robot_0", "robot_1", "links"]);
+    assert_eq!(entity_ids(at("/scene", 1)), ["robot_0", "robot_1"]);
     assert_eq!(count("/tf"), 6);
     assert_eq!(count("/events"), 2);
     let events: Vec<(u64, &str)> = messages
@@ -346,7 +341,7 @@ fn small_log_reads_back_with_every_crc_checked() {
     assert_eq!(summary.stats.as_ref().unwrap().message_count, messages.len() as u64);
     assert!(!summary.chunk_indexes.is_empty());
     assert!(summary.chunk_indexes.iter().all(|c| c.compression == "zstd"));
-    assert_eq!(summary.channels.len(), 10);
+    assert_eq!(summary.channels.len(), 11);
     assert_eq!(summary.metadata_indexes.len(), 1);
 }
 
@@ -563,8 +558,8 @@ fn synthetic_trial(
     let centre = |c: Cell| geom.cell_center_m(c);
     let mut plans = vec![PlanDraw::default(); robots];
     for step in 0..steps {
-        // Corridors move every 100 steps, and a robot replans when it reaches its goal:
-        // one scene update each.
+        // Corridors move every 100 steps (one scene update), and a robot replans when it
+        // reaches its goal (two: its plan and its frontiers).
         let mut replans = u64::from(robots >= 2 && step % 100 == 0);
         for k in 0..robots {
             // Walk one cell towards the goal (walls are ignored: this is about file size).
@@ -574,7 +569,7 @@ fn synthetic_trial(
                     rng.random_range(1..side as i32 - 1),
                 );
                 plans[k] = synthetic_plan(pos[k], goal[k], k, side, &mut rng, &centre);
-                replans += 1;
+                replans += 2;
             }
             pos[k].x += (goal[k].x - pos[k].x).signum();
             pos[k].y += (goal[k].y - pos[k].y).signum();
@@ -733,6 +728,7 @@ fn the_shipped_layout_shows_topics_the_log_writes() {
         .map(|m| m.topic)
         .chain((0..3).map(belief_topic))
         .chain((0..3).map(plan_topic))
+        .chain((0..3).map(frontiers_topic))
         .collect();
     let panels = layout["configById"].as_object().expect("configById");
 
@@ -760,7 +756,8 @@ fn the_shipped_layout_shows_topics_the_log_writes() {
     }
     // The scene topics a log may write are all shown (plans for the default team of 3).
     let scene_topics = [TOPIC_SCENE.to_owned(), TOPIC_CORRIDORS.to_owned()];
-    for topic in scene_topics.into_iter().chain((0..3).map(plan_topic)) {
+    let per_robot = (0..3).flat_map(|k| [plan_topic(k), frontiers_topic(k)]);
+    for topic in scene_topics.into_iter().chain(per_robot) {
         assert_eq!(three_d["topics"][&topic]["visible"], true, "3D panel hides {topic}");
     }
     for grid in ["/map/truth", "/robot_0/belief"] {
