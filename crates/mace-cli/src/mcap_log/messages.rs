@@ -302,52 +302,54 @@ pub struct GridHeader {
 /// comparing a block costs a few vector instructions.
 const BASE64_BLOCK_CELLS: usize = 192;
 
-/// Encodes the grid messages of one topic, keeping the previous message's cells and their
-/// base64 text: a belief changes in a few places between two messages, so only the blocks
-/// of cells that differ are encoded again. Nothing is allocated once the buffers have grown
-/// to the grid's size. Use one encoder per topic (the saving comes from consecutive grids
-/// of the same robot).
+/// The text between a grid message's header fields and its base64 data.
+const DATA_OPEN: &[u8] = b",\"data\":\"";
+/// The text after the base64 data.
+const DATA_CLOSE: &[u8] = b"\"}";
+
+/// Encodes the grid messages of one topic into a message buffer it keeps, with the previous
+/// message's cells: a belief changes in a few places between two messages, so only the
+/// blocks of cells that differ are base64-encoded again, in place. The buffer holds room for
+/// the header, then the data field; the header of each message is written right-aligned
+/// into that room, so a message is one slice of the buffer and is never copied whole.
+/// Nothing is allocated once the buffers have grown to the grid's size. Use one encoder per
+/// topic (the saving comes from consecutive grids of the same robot).
 #[derive(Debug, Default)]
 pub struct GridEncoder {
     /// The cells of the grid being encoded, in Foxglove order.
     fresh: Vec<u8>,
-    /// The cells of the previous grid, and their base64 text.
+    /// The cells of the previous grid, whose base64 text `message` holds.
     cells: Vec<u8>,
-    base64: Vec<u8>,
+    /// Header room, [`DATA_OPEN`], the base64 text, [`DATA_CLOSE`].
+    message: Vec<u8>,
+    /// Bytes of header room at the start of `message`.
+    room: usize,
+    /// The header of the message being encoded, without its closing brace.
+    header: Vec<u8>,
 }
 
 impl GridEncoder {
-    /// Appends the JSON of a `/map/truth` message for `truth` at `time` to `out`.
+    /// The JSON of a `/map/truth` message for `truth` at `time`.
     ///
     /// # Errors
     /// When the header cannot be serialised (never, for these plain fields).
     ///
     /// # Complexity
-    /// `O(cells)`: one pass to map and re-order the cells, one to compare them with the
-    /// previous grid's, base64 for the blocks that differ, and one copy into `out`.
-    pub fn truth_json(
-        &mut self,
-        truth: &TruthGrid,
-        time: Time,
-        out: &mut Vec<u8>,
-    ) -> anyhow::Result<()> {
-        self.grid_json(truth, truth_byte, time, TRUTH_Z_M, out)
+    /// `O(cells)`: one pass to map and re-order the cells and one to compare them with the
+    /// previous grid's, then base64 for the blocks that differ.
+    pub fn truth_json(&mut self, truth: &TruthGrid, time: Time) -> anyhow::Result<&[u8]> {
+        self.grid_json(truth, truth_byte, time, TRUTH_Z_M)
     }
 
-    /// Appends the JSON of a `/robot_<k>/belief` message for `belief` at `time` to `out`.
+    /// The JSON of a `/robot_<k>/belief` message for `belief` at `time`.
     ///
     /// # Errors
     /// As [`Self::truth_json`].
     ///
     /// # Complexity
     /// `O(cells)`, as [`Self::truth_json`].
-    pub fn belief_json(
-        &mut self,
-        belief: &BeliefGrid,
-        time: Time,
-        out: &mut Vec<u8>,
-    ) -> anyhow::Result<()> {
-        self.grid_json(belief, belief_byte, time, BELIEF_Z_M, out)
+    pub fn belief_json(&mut self, belief: &BeliefGrid, time: Time) -> anyhow::Result<&[u8]> {
+        self.grid_json(belief, belief_byte, time, BELIEF_Z_M)
     }
 
     fn grid_json<T: Copy>(
@@ -356,10 +358,8 @@ impl GridEncoder {
         byte: impl Fn(T) -> u8,
         time: Time,
         z_m: f64,
-        out: &mut Vec<u8>,
-    ) -> anyhow::Result<()> {
+    ) -> anyhow::Result<&[u8]> {
         flip_rows_into(grid, byte, &mut self.fresh);
-        self.update_base64()?;
         let geom = grid.geometry();
         let resolution_m = geom.resolution_m();
         let header = GridHeader {
@@ -376,46 +376,50 @@ impl GridEncoder {
                 numeric_type: NUMERIC_UINT8,
             }],
         };
-        let start = out.len();
-        write_json(out, &header)?;
-        // serde_json closes a struct with `}` and nothing after it: reopen the object and
-        // append the data field by hand. The standard base64 alphabet (letters, digits,
+        self.header.clear();
+        write_json(&mut self.header, &header)?;
+        // serde_json closes a struct with `}` and nothing after it: drop it, so the data
+        // field follows the header fields. The standard base64 alphabet (letters, digits,
         // `+`, `/`, `=`) needs no escaping in a JSON string.
         anyhow::ensure!(
-            out.len() > start && out.pop() == Some(b'}'),
+            self.header.pop() == Some(b'}'),
             "the grid header did not serialise as a JSON object"
         );
-        out.extend_from_slice(b",\"data\":\"");
-        out.extend_from_slice(&self.base64);
-        out.extend_from_slice(b"\"}");
-        Ok(())
-    }
-
-    /// Brings `base64` up to date with `fresh`, re-encoding only the blocks that differ from
-    /// `cells` (all of them when the size changed), then keeps `fresh` as `cells`.
-    fn update_base64(&mut self) -> anyhow::Result<()> {
-        let engine = &base64::engine::general_purpose::STANDARD;
-        let len = base64::encoded_len(self.fresh.len(), true)
+        let text_len = base64::encoded_len(self.fresh.len(), true)
             .ok_or_else(|| anyhow::anyhow!("{} cells are too many to encode", self.fresh.len()))?;
-        if self.cells.len() != self.fresh.len() || self.base64.len() != len {
-            self.base64.clear();
-            self.base64.resize(len, 0);
-            engine.encode_slice(&self.fresh, &mut self.base64)?;
-        } else {
+        let engine = &base64::engine::general_purpose::STANDARD;
+        let data_at = self.room + DATA_OPEN.len();
+        let laid_out = self.cells.len() == self.fresh.len()
+            && self.header.len() <= self.room
+            && self.message.len() == data_at + text_len + DATA_CLOSE.len();
+        if laid_out {
             let text_block = BASE64_BLOCK_CELLS / 3 * 4;
+            let text = &mut self.message[data_at..data_at + text_len];
             let blocks =
                 self.fresh.chunks(BASE64_BLOCK_CELLS).zip(self.cells.chunks(BASE64_BLOCK_CELLS));
             for (k, (new, old)) in blocks.enumerate() {
                 if new != old {
                     // Every block but the last is whole, so block k's text starts at
                     // k × text_block; the last one ends with the padding.
-                    let text = self.base64.get_mut(k * text_block..).unwrap_or_default();
-                    engine.encode_slice(new, text)?;
+                    engine.encode_slice(new, text.get_mut(k * text_block..).unwrap_or_default())?;
                 }
             }
+        } else {
+            // First message, or a new size: lay the buffer out again, with room for twice
+            // this header (timestamps grow by a few digits over a trial).
+            self.room = 2 * self.header.len();
+            self.message.clear();
+            self.message.resize(self.room, b' ');
+            self.message.extend_from_slice(DATA_OPEN);
+            let data_at = self.message.len();
+            self.message.resize(data_at + text_len, 0);
+            engine.encode_slice(&self.fresh, &mut self.message[data_at..])?;
+            self.message.extend_from_slice(DATA_CLOSE);
         }
         std::mem::swap(&mut self.fresh, &mut self.cells);
-        Ok(())
+        let start = self.room - self.header.len();
+        self.message[start..self.room].copy_from_slice(&self.header);
+        Ok(&self.message[start..])
     }
 }
 
@@ -1068,9 +1072,7 @@ mod tests {
         // Foxglove rows go +y from the pose origin, so the north row is the last one and
         // its east end is the very last byte.
         let mut enc = GridEncoder::default();
-        let mut out = Vec::new();
-        enc.truth_json(&ne_corner_truth(), Time::from_ns(0), &mut out).unwrap();
-        let (v, data) = decode(&out);
+        let (v, data) = decode(enc.truth_json(&ne_corner_truth(), Time::from_ns(0)).unwrap());
         assert_eq!(data.len(), 12);
         assert_eq!(data[11], TRUTH_OCCUPIED);
         assert!(data[..11].iter().all(|&b| b == TRUTH_FREE));
@@ -1094,9 +1096,7 @@ mod tests {
             .collect();
         let belief = BeliefGrid::from_cells(geom, cells).unwrap();
         let mut enc = GridEncoder::default();
-        let mut out = Vec::new();
-        enc.belief_json(&belief, Time::from_ns(0), &mut out).unwrap();
-        let (v, data) = decode(&out);
+        let (v, data) = decode(enc.belief_json(&belief, Time::from_ns(0)).unwrap());
         let stride = v["row_stride"].as_u64().unwrap() as usize;
         let size = v["cell_size"]["x"].as_f64().unwrap();
         let origin = [
@@ -1114,15 +1114,14 @@ mod tests {
     }
 
     #[test]
-    fn hand_written_grid_json_parses_with_padding_and_appends() {
-        // 4 x 2 = 8 cells: base64 needs one padding character. The message is appended
-        // after what `out` already holds, as a caller's reused buffer may.
+    fn hand_written_grid_json_parses_with_padding() {
+        // 4 x 2 = 8 cells: base64 needs one padding character.
         let geom = GridGeometry::new(4, 2, 1.0, [0.0, 0.0]).unwrap();
         let belief = BeliefGrid::unknown(geom);
-        let mut out = b"prefix".to_vec();
-        GridEncoder::default().belief_json(&belief, Time::from_ns(3), &mut out).unwrap();
-        assert!(out.starts_with(b"prefix{"));
-        let (v, data) = decode(&out[6..]);
+        let mut enc = GridEncoder::default();
+        let out = enc.belief_json(&belief, Time::from_ns(3)).unwrap();
+        assert!(out.starts_with(b"{\"timestamp\":") && out.ends_with(b"=\"}"));
+        let (v, data) = decode(out);
         assert_eq!(data, [BELIEF_UNKNOWN; 8]);
         assert!(v["data"].as_str().unwrap().ends_with('='));
         assert_eq!(v["timestamp"]["nsec"], 3);
@@ -1152,13 +1151,13 @@ mod tests {
                         [Belief::Free, Belief::Occupied, Belief::Unknown][rng.random_range(0..3)];
                     belief.set(i, b);
                 }
-                let (mut fresh, mut incremental) = (Vec::new(), Vec::new());
-                let time = Time::from_ns(round as u64);
-                GridEncoder::default().belief_json(&belief, time, &mut fresh).unwrap();
-                enc.belief_json(&belief, time, &mut incremental).unwrap();
+                // Times of 1 to 13 digits, so the header changes length both ways.
+                let time = Time::from_ns(7 * 10u64.pow([0, 12, 3, 9][round % 4]) + round as u64);
+                let fresh = GridEncoder::default().belief_json(&belief, time).unwrap().to_vec();
+                let incremental = enc.belief_json(&belief, time).unwrap();
                 assert_eq!(
-                    String::from_utf8(incremental).unwrap(),
-                    String::from_utf8(fresh).unwrap(),
+                    std::str::from_utf8(incremental).unwrap(),
+                    std::str::from_utf8(&fresh).unwrap(),
                     "{w} x {h}, round {round}"
                 );
             }
@@ -1219,9 +1218,8 @@ mod tests {
     #[test]
     fn encoder_reuse_gives_identical_output() {
         let mut enc = GridEncoder::default();
-        let (mut a, mut b) = (Vec::new(), Vec::new());
-        enc.truth_json(&ne_corner_truth(), Time::from_ns(7), &mut a).unwrap();
-        enc.truth_json(&ne_corner_truth(), Time::from_ns(7), &mut b).unwrap();
+        let a = enc.truth_json(&ne_corner_truth(), Time::from_ns(7)).unwrap().to_vec();
+        let b = enc.truth_json(&ne_corner_truth(), Time::from_ns(7)).unwrap();
         assert_eq!(a, b);
     }
 

@@ -270,11 +270,19 @@ impl<W: Write + Seek> TrialLog<W> {
     /// # Errors
     /// When the message cannot be written.
     pub fn truth(&mut self, step: u64, truth: &TruthGrid) -> anyhow::Result<()> {
-        let time = Time::from_ns(self.time_ns(step));
-        self.json.clear();
-        GridEncoder::default()
-            .truth_json(truth, time, &mut self.json)
-            .and_then(|()| self.emit(self.channels.truth, step))
+        let time_ns = self.time_ns(step);
+        let mut encoder = GridEncoder::default();
+        encoder
+            .truth_json(truth, Time::from_ns(time_ns))
+            .and_then(|json| {
+                write_message(
+                    &mut self.writer,
+                    &mut self.sequences,
+                    self.channels.truth,
+                    time_ns,
+                    json,
+                )
+            })
             .with_context(|| format!("{}: writing {TOPIC_TRUTH} at step {step}", self.label))
     }
 
@@ -295,11 +303,13 @@ impl<W: Write + Seek> TrialLog<W> {
                 self.channels.beliefs.len()
             );
         };
-        let time = Time::from_ns(self.time_ns(step));
-        self.json.clear();
+        let time_ns = self.time_ns(step);
+        // The encoder's own buffer is the message: it goes to the MCAP writer uncopied.
         self.beliefs[robot]
-            .belief_json(belief, time, &mut self.json)
-            .and_then(|()| self.emit(channel, step))
+            .belief_json(belief, Time::from_ns(time_ns))
+            .and_then(|json| {
+                write_message(&mut self.writer, &mut self.sequences, channel, time_ns, json)
+            })
             .with_context(|| {
                 format!("{}: writing {} at step {step}", self.label, belief_topic(robot))
             })
@@ -458,15 +468,26 @@ impl<W: Write + Seek> TrialLog<W> {
     /// Writes the serialised message in `self.json` on `channel` at `step`.
     fn emit(&mut self, channel: u16, step: u64) -> anyhow::Result<()> {
         let time_ns = self.time_ns(step);
-        let sequence = self.sequences.entry(channel).or_insert(0);
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: *sequence,
-            log_time: time_ns,
-            publish_time: time_ns,
-        };
-        *sequence = sequence.wrapping_add(1);
-        self.writer.write_to_known_channel(&header, &self.json)?;
-        Ok(())
+        write_message(&mut self.writer, &mut self.sequences, channel, time_ns, &self.json)
     }
+}
+
+/// Writes the message `json` on `channel` at `time_ns`, numbering it from `sequences`.
+fn write_message<W: Write + Seek>(
+    writer: &mut mcap::Writer<W>,
+    sequences: &mut BTreeMap<u16, u32>,
+    channel: u16,
+    time_ns: u64,
+    json: &[u8],
+) -> anyhow::Result<()> {
+    let sequence = sequences.entry(channel).or_insert(0);
+    let header = mcap::records::MessageHeader {
+        channel_id: channel,
+        sequence: *sequence,
+        log_time: time_ns,
+        publish_time: time_ns,
+    };
+    *sequence = sequence.wrapping_add(1);
+    writer.write_to_known_channel(&header, json)?;
+    Ok(())
 }
