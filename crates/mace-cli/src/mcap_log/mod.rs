@@ -133,9 +133,10 @@ struct Channels {
 /// One trial's MCAP log, written message by message, finished with [`TrialLog::finish`].
 ///
 /// Every method that writes names the log (its file name) and the topic in its error.
-/// Writing allocates little: grids go through reused buffers (each robot's belief is
-/// encoded against its previous one, see `GridEncoder`), and each message is serialised
-/// into one reused buffer before the MCAP writer copies it into its chunk.
+/// Writing allocates little: each grid topic has its own encoder, whose buffer is the
+/// message (a robot's belief is encoded against its previous one, see `GridEncoder`), and
+/// every other message is serialised into one reused buffer before the MCAP writer copies
+/// it into its chunk.
 pub struct TrialLog<W: Write + Seek> {
     writer: mcap::Writer<W>,
     /// Names the log in errors, usually its path.
