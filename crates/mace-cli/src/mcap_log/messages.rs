@@ -38,6 +38,87 @@ pub const GRID_FIELD: &str = "value";
 /// `foxglove.NumericType.UINT8`.
 const NUMERIC_UINT8: u8 = 1;
 
+/// Appends the JSON of `value` to `out`, with [`ShortFloats`] for its numbers.
+///
+/// # Errors
+/// When `value` cannot be serialised (never, for the message types here).
+pub fn write_json<T: Serialize + ?Sized>(out: &mut Vec<u8>, value: &T) -> serde_json::Result<()> {
+    let mut serializer = serde_json::Serializer::with_formatter(out, ShortFloats);
+    value.serialize(&mut serializer)
+}
+
+/// serde_json's compact output, except that a float that is exactly a whole number of
+/// thousandths (below 1e9 in size) is written by a short integer path instead of the
+/// general shortest-representation algorithm. Scenes are made of such numbers (cell centres
+/// like `123.5` on metre grids, sizes, heights, colour channels, `0` and `1` of quaternions),
+/// and formatting floats was the largest cost of writing them. The text parses back to the
+/// same `f64`: both it and the `f64` are the value `n / 1000` correctly rounded. Other
+/// floats take serde_json's own path.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShortFloats;
+
+impl serde_json::ser::Formatter for ShortFloats {
+    fn write_f64<W: ?Sized + std::io::Write>(
+        &mut self,
+        writer: &mut W,
+        value: f64,
+    ) -> std::io::Result<()> {
+        let mut text = [0u8; 24];
+        match thousandths(value, &mut text) {
+            Some(len) => writer.write_all(&text[..len]),
+            None => serde_json::ser::CompactFormatter.write_f64(writer, value),
+        }
+    }
+}
+
+/// Writes `value` as `[-]int.frac` into `text` when it is exactly `n / 1000` (in `f64`) with
+/// `|value| < 1e9`, dropping trailing zeros of the fraction but keeping one digit; returns
+/// the length, or `None` for any other value (NaN and infinities included).
+fn thousandths(value: f64, text: &mut [u8; 24]) -> Option<usize> {
+    // Also turns away NaN and the infinities.
+    if !value.is_finite() || value.abs() >= 1e9 {
+        return None;
+    }
+    // Rounded by adding a half and truncating (`f64::round` is a library call on baseline
+    // x86-64); an off-by-one at a tie is harmless, since the check below rejects any `n`
+    // that is not exactly the value.
+    let n = (value.abs() * 1000.0 + 0.5) as u64;
+    if n as f64 / 1000.0 != value.abs() {
+        return None;
+    }
+    let (whole, mut frac) = (n / 1000, n % 1000);
+    let mut digits = 3;
+    while digits > 1 && frac % 10 == 0 {
+        frac /= 10;
+        digits -= 1;
+    }
+    // Written backwards from the end of the buffer: fraction, point, whole part, sign.
+    let mut at = text.len();
+    for _ in 0..digits {
+        at -= 1;
+        text[at] = b'0' + (frac % 10) as u8;
+        frac /= 10;
+    }
+    at -= 1;
+    text[at] = b'.';
+    let mut rest = whole;
+    loop {
+        at -= 1;
+        text[at] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        if rest == 0 {
+            break;
+        }
+    }
+    if value.is_sign_negative() {
+        at -= 1;
+        text[at] = b'-';
+    }
+    let len = text.len() - at;
+    text.copy_within(at.., 0);
+    Some(len)
+}
+
 /// A timestamp: whole seconds and nanoseconds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Time {
@@ -193,9 +274,11 @@ pub struct PackedElementField {
     pub numeric_type: u8,
 }
 
-/// `foxglove.Grid` with its data already base64-encoded.
+/// `foxglove.Grid` without its `data` field, which [`GridEncoder`] appends as raw text
+/// (base64 needs no JSON escaping, and scanning 400 kB of it for escapes is most of what
+/// serialising it as a string would cost).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct GridMsg<'a> {
+pub struct GridHeader {
     /// Time of the grid.
     pub timestamp: Time,
     /// Frame the pose is given in.
@@ -212,59 +295,74 @@ pub struct GridMsg<'a> {
     pub cell_stride: u32,
     /// The single [`GRID_FIELD`] field, a UINT8 at offset 0.
     pub fields: [PackedElementField; 1],
-    /// Base64 of the cell bytes, row 0 = southernmost row.
-    pub data: &'a str,
 }
 
-/// Reusable buffers for grid messages, so that writing a grid allocates nothing once the
-/// buffers have grown to the grid's size.
+/// Cells per block of the incremental base64 update: a multiple of 3, so that each block
+/// encodes to its own 4/3 as many characters with no padding, and large enough that
+/// comparing a block costs a few vector instructions.
+const BASE64_BLOCK_CELLS: usize = 192;
+
+/// The text between a grid message's header fields and its base64 data.
+const DATA_OPEN: &[u8] = b",\"data\":\"";
+/// The text after the base64 data.
+const DATA_CLOSE: &[u8] = b"\"}";
+
+/// Encodes the grid messages of one topic into a message buffer it keeps, with the previous
+/// message's cells: a belief changes in a few places between two messages, so only the
+/// blocks of cells that differ are base64-encoded again, in place. The buffer holds room for
+/// the header, then the data field; the header of each message is written right-aligned
+/// into that room, so a message is one slice of the buffer and is never copied whole.
+/// Nothing is allocated once the buffers have grown to the grid's size. Use one encoder per
+/// topic (the saving comes from consecutive grids of the same robot).
 #[derive(Debug, Default)]
 pub struct GridEncoder {
+    /// The cells of the grid being encoded, in Foxglove order.
+    fresh: Vec<u8>,
+    /// The cells of the previous grid, whose base64 text `message` holds.
     cells: Vec<u8>,
-    base64: String,
+    /// Header room, [`DATA_OPEN`], the base64 text, [`DATA_CLOSE`].
+    message: Vec<u8>,
+    /// Bytes of header room at the start of `message`.
+    room: usize,
+    /// The header of the message being encoded, without its closing brace.
+    header: Vec<u8>,
 }
 
 impl GridEncoder {
-    /// Appends the JSON of a `/map/truth` message for `truth` at `time` to `out`.
+    /// The JSON of a `/map/truth` message for `truth` at `time`.
+    ///
+    /// # Errors
+    /// When the header cannot be serialised (never, for these plain fields).
     ///
     /// # Complexity
-    /// `O(cells)`: one pass to map and re-order the cells, one to base64-encode them.
-    pub fn truth_json(
-        &mut self,
-        truth: &TruthGrid,
-        time: Time,
-        out: &mut Vec<u8>,
-    ) -> serde_json::Result<()> {
-        self.grid_json(truth, truth_byte, time, TRUTH_Z_M, out)
+    /// `O(cells)`: one pass to map and re-order the cells and one to compare them with the
+    /// previous grid's, then base64 for the blocks that differ.
+    pub fn truth_json(&mut self, truth: &TruthGrid, time: Time) -> anyhow::Result<&[u8]> {
+        self.grid_json(truth, truth_byte, time, TRUTH_Z_M)
     }
 
-    /// Appends the JSON of a `/robot_<k>/belief` message for `belief` at `time` to `out`.
+    /// The JSON of a `/robot_<k>/belief` message for `belief` at `time`.
+    ///
+    /// # Errors
+    /// As [`Self::truth_json`].
     ///
     /// # Complexity
     /// `O(cells)`, as [`Self::truth_json`].
-    pub fn belief_json(
-        &mut self,
-        belief: &BeliefGrid,
-        time: Time,
-        out: &mut Vec<u8>,
-    ) -> serde_json::Result<()> {
-        self.grid_json(belief, belief_byte, time, BELIEF_Z_M, out)
+    pub fn belief_json(&mut self, belief: &BeliefGrid, time: Time) -> anyhow::Result<&[u8]> {
+        self.grid_json(belief, belief_byte, time, BELIEF_Z_M)
     }
 
     fn grid_json<T: Copy>(
         &mut self,
         grid: &CoreGrid<T>,
-        byte: fn(T) -> u8,
+        byte: impl Fn(T) -> u8,
         time: Time,
         z_m: f64,
-        out: &mut Vec<u8>,
-    ) -> serde_json::Result<()> {
-        flip_rows_into(grid, byte, &mut self.cells);
-        self.base64.clear();
-        base64::engine::general_purpose::STANDARD.encode_string(&self.cells, &mut self.base64);
+    ) -> anyhow::Result<&[u8]> {
+        flip_rows_into(grid, byte, &mut self.fresh);
         let geom = grid.geometry();
         let resolution_m = geom.resolution_m();
-        let msg = GridMsg {
+        let header = GridHeader {
             timestamp: time,
             frame_id: MAP_FRAME,
             pose: Pose::at(Vector3::at(geom.origin_m(), z_m)),
@@ -277,9 +375,51 @@ impl GridEncoder {
                 offset: 0,
                 numeric_type: NUMERIC_UINT8,
             }],
-            data: &self.base64,
         };
-        serde_json::to_writer(out, &msg)
+        self.header.clear();
+        write_json(&mut self.header, &header)?;
+        // serde_json closes a struct with `}` and nothing after it: drop it, so the data
+        // field follows the header fields. The standard base64 alphabet (letters, digits,
+        // `+`, `/`, `=`) needs no escaping in a JSON string.
+        anyhow::ensure!(
+            self.header.pop() == Some(b'}'),
+            "the grid header did not serialise as a JSON object"
+        );
+        let text_len = base64::encoded_len(self.fresh.len(), true)
+            .ok_or_else(|| anyhow::anyhow!("{} cells are too many to encode", self.fresh.len()))?;
+        let engine = &base64::engine::general_purpose::STANDARD;
+        let data_at = self.room + DATA_OPEN.len();
+        let laid_out = self.cells.len() == self.fresh.len()
+            && self.header.len() <= self.room
+            && self.message.len() == data_at + text_len + DATA_CLOSE.len();
+        if laid_out {
+            let text_block = BASE64_BLOCK_CELLS / 3 * 4;
+            let text = &mut self.message[data_at..data_at + text_len];
+            let blocks =
+                self.fresh.chunks(BASE64_BLOCK_CELLS).zip(self.cells.chunks(BASE64_BLOCK_CELLS));
+            for (k, (new, old)) in blocks.enumerate() {
+                if new != old {
+                    // Every block but the last is whole, so block k's text starts at
+                    // k × text_block; the last one ends with the padding.
+                    engine.encode_slice(new, text.get_mut(k * text_block..).unwrap_or_default())?;
+                }
+            }
+        } else {
+            // First message, or a new size: lay the buffer out again, with room for twice
+            // this header (timestamps grow by a few digits over a trial).
+            self.room = 2 * self.header.len();
+            self.message.clear();
+            self.message.resize(self.room, b' ');
+            self.message.extend_from_slice(DATA_OPEN);
+            let data_at = self.message.len();
+            self.message.resize(data_at + text_len, 0);
+            engine.encode_slice(&self.fresh, &mut self.message[data_at..])?;
+            self.message.extend_from_slice(DATA_CLOSE);
+        }
+        std::mem::swap(&mut self.fresh, &mut self.cells);
+        let start = self.room - self.header.len();
+        self.message[start..self.room].copy_from_slice(&self.header);
+        Ok(&self.message[start..])
     }
 }
 
@@ -291,32 +431,34 @@ fn truth_byte(t: Truth) -> u8 {
 }
 
 fn belief_byte(b: Belief) -> u8 {
-    match b {
-        Belief::Unknown => BELIEF_UNKNOWN,
-        Belief::Free => BELIEF_FREE,
-        Belief::Occupied => BELIEF_OCCUPIED,
-    }
+    // A sum of selects rather than a `match`, which compiles to a table lookup by shifting
+    // that does not vectorise; this runs for every cell of every belief message.
+    u8::from(b == Belief::Unknown) * BELIEF_UNKNOWN
+        + u8::from(b == Belief::Free) * BELIEF_FREE
+        + u8::from(b == Belief::Occupied) * BELIEF_OCCUPIED
 }
 
 /// Writes `grid`'s cells through `byte` into `out` in Foxglove order: mace row
-/// `height - 1` (the south edge) first. `out` is cleared first and reused.
-fn flip_rows_into<T: Copy>(grid: &CoreGrid<T>, byte: fn(T) -> u8, out: &mut Vec<u8>) {
-    out.clear();
-    out.reserve(grid.len());
+/// `height - 1` (the south edge) first. `out` is resized to the grid and reused.
+fn flip_rows_into<T: Copy>(grid: &CoreGrid<T>, byte: impl Fn(T) -> u8, out: &mut Vec<u8>) {
+    // Sized (without clearing: every byte is overwritten) and filled row by row through
+    // slices, which the compiler turns into a branch-free loop; pushing cell by cell costs a
+    // capacity check each.
+    out.resize(grid.len(), 0);
     let width = grid.width() as usize;
-    for row in grid.cells().chunks_exact(width).rev() {
-        out.extend(row.iter().map(|&c| byte(c)));
+    let rows = grid.cells().chunks_exact(width).rev();
+    for (dst, row) in out.chunks_exact_mut(width).zip(rows) {
+        for (d, &c) in dst.iter_mut().zip(row) {
+            *d = byte(c);
+        }
     }
 }
 
-/// One robot as drawn in one frame of `/scene`. Positions are world metres in the map frame
+/// What one robot plans and knows of the unexplored space, as `/robot_<k>/plan` (path and
+/// target) and `/robot_<k>/frontiers` (frontiers and regions) draw it. Positions are world metres in the map frame
 /// (cell centres from [`mace_core::GridGeometry::cell_center_m`]).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct RobotDraw {
-    /// Robot id (colour and entity ids follow it).
-    pub id: usize,
-    /// Current position.
-    pub pos_m: [f64; 2],
+pub struct PlanDraw {
     /// Planned path, in travel order (drawn when it has two points or more).
     pub path_m: Vec<[f64; 2]>,
     /// Current target, if any.
@@ -325,8 +467,20 @@ pub struct RobotDraw {
     pub frontiers_m: Vec<[f64; 2]>,
     /// Region points this robot knows.
     pub regions_m: Vec<[f64; 2]>,
+}
+
+/// One robot as drawn at one step: its pose and state on `/scene`, its plan on
+/// `/robot_<k>/plan` and `/robot_<k>/frontiers`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RobotDraw {
+    /// Robot id (colour and entity ids follow it).
+    pub id: usize,
+    /// Current position, world metres.
+    pub pos_m: [f64; 2],
     /// Whether the robot is waiting at a communication point.
     pub waiting: bool,
+    /// What it plans.
+    pub plan: PlanDraw,
 }
 
 /// A communication corridor `C_ab` between robots `a` and `b`.
@@ -340,7 +494,8 @@ pub struct CorridorDraw {
     pub points_m: Vec<[f64; 2]>,
 }
 
-/// Everything `/scene` (and `/tf`) shows at one step.
+/// Everything `/scene`, `/tf`, the plan and frontier topics and `/corridors` show at one
+/// step.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneFrame {
     /// Every robot.
@@ -526,31 +681,15 @@ const PATH_Z_CELLS: f64 = 0.3;
 const LINK_Z_CELLS: f64 = 0.6;
 const MARKER_Z_CELLS: f64 = 0.5;
 
-/// Builds the `/scene` update for `frame` at `time`.
-///
-/// The update first deletes every entity of the topic, then adds the frame's entities under
-/// stable ids (`robot_<k>`, `robot_<k>/path`, `robot_<k>/target`, `robot_<k>/frontiers`,
-/// `robot_<k>/regions`, `corridor_<a>_<b>`, `links`), so Foxglove replaces rather than
-/// accumulates, and a target or corridor that is gone this step vanishes with it.
+/// Checks that every link and corridor of `frame` names robots that are in it.
 ///
 /// # Errors
-/// When a link or corridor names a robot id that is not in `frame.robots`.
-///
-/// # Complexity
-/// `O(robots · robots + total points)`; robot look-ups are linear scans of a small team.
-pub fn scene_update(
-    frame: &SceneFrame,
-    time: Time,
-    style: &SceneStyle,
-) -> anyhow::Result<SceneUpdate> {
-    let mut entities = Vec::with_capacity(5 * frame.robots.len() + frame.corridors.len() + 1);
-    let cell = style.cell_m;
-    for robot in &frame.robots {
-        push_robot(&mut entities, robot, time, style);
-    }
+/// The first link or corridor that names a robot id missing from `frame.robots`.
+pub fn check_frame(frame: &SceneFrame) -> anyhow::Result<()> {
+    let known = |id: usize| frame.robots.iter().any(|r| r.id == id);
     for corridor in &frame.corridors {
         for id in [corridor.a, corridor.b] {
-            if !frame.robots.iter().any(|r| r.id == id) {
+            if !known(id) {
                 anyhow::bail!(
                     "corridor {}-{} names robot {id}, which is not in the frame",
                     corridor.a,
@@ -558,12 +697,139 @@ pub fn scene_update(
                 );
             }
         }
+    }
+    for &(a, b) in &frame.links {
+        for id in [a, b] {
+            if !known(id) {
+                anyhow::bail!("link {a}-{b} names robot {id}, which is not in the frame");
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds the `/scene` update for `frame` at `time`: what moves every step.
+///
+/// The update first deletes every entity of the topic, then adds each robot (`robot_<k>`)
+/// and the live links (`links`) under stable ids, so Foxglove replaces rather than
+/// accumulates, and a link that is gone this step vanishes with it.
+///
+/// # Errors
+/// When a link or corridor names a robot id that is not in `frame.robots`.
+///
+/// # Complexity
+/// `O(robots · (robots + links))`; robot look-ups are linear scans of a small team.
+pub fn scene_update(
+    frame: &SceneFrame,
+    time: Time,
+    style: &SceneStyle,
+) -> anyhow::Result<SceneUpdate> {
+    check_frame(frame)?;
+    let mut entities = Vec::with_capacity(frame.robots.len() + 1);
+    for robot in &frame.robots {
+        entities.push(robot_body(robot, time, style));
+    }
+    if !frame.links.is_empty() {
+        let mut points = Vec::with_capacity(2 * frame.links.len());
+        for &(a, b) in &frame.links {
+            for id in [a, b] {
+                if let Some(robot) = frame.robots.iter().find(|r| r.id == id) {
+                    points.push(robot.pos_m);
+                }
+            }
+        }
+        let mut e = SceneEntity::new("links".to_owned(), time);
+        e.lines.push(line(LINE_LIST, &points, LINK_Z_CELLS * style.cell_m, 3.0, LINK_COLOR));
+        entities.push(e);
+    }
+    Ok(SceneUpdate { deletions: delete_all(time), entities })
+}
+
+/// Builds robot `robot.id`'s `/robot_<k>/plan` update at `time`: its path
+/// (`robot_<k>/path`) and target (`robot_<k>/target`), which change when it replans.
+///
+/// Like `/scene`, the update deletes every entity of its topic first and then adds the
+/// topic's whole current content (each entity only when there is something to draw), so
+/// the latest message alone is the state: a viewer that seeks shows the right plan without
+/// replaying earlier messages.
+///
+/// # Complexity
+/// `O(path points)`.
+pub fn plan_update(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneUpdate {
+    let cell = style.cell_m;
+    let color = robot_color(robot.id);
+    let plan = &robot.plan;
+    let mut entities = Vec::with_capacity(2);
+    if plan.path_m.len() >= 2 {
+        let mut e = SceneEntity::new(format!("robot_{}/path", robot.id), time);
+        e.lines.push(line(LINE_STRIP, &plan.path_m, PATH_Z_CELLS * cell, 2.0, color));
+        entities.push(e);
+    }
+    if let Some(target) = plan.target_m {
+        let mut e = SceneEntity::new(format!("robot_{}/target", robot.id), time);
+        e.cylinders.push(CylinderPrimitive {
+            pose: Pose::at(Vector3::at(target, 0.15 * cell)),
+            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.3 * cell },
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: color.alpha(0.7),
+        });
+        entities.push(e);
+    }
+    SceneUpdate { deletions: delete_all(time), entities }
+}
+
+/// Builds robot `robot.id`'s `/robot_<k>/frontiers` update at `time`: the frontier
+/// representatives (`robot_<k>/frontiers`) and region points (`robot_<k>/regions`) it
+/// knows, which change less often than its path; the whole content after deleting the
+/// topic's entities, as [`plan_update`].
+///
+/// # Complexity
+/// `O(frontiers + regions)`.
+pub fn frontiers_update(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneUpdate {
+    let cell = style.cell_m;
+    let color = robot_color(robot.id);
+    let plan = &robot.plan;
+    let mut entities = Vec::with_capacity(2);
+    if !plan.frontiers_m.is_empty() {
+        let mut e = SceneEntity::new(format!("robot_{}/frontiers", robot.id), time);
+        let c = color.lighten(0.35).alpha(0.9);
+        e.spheres.extend(plan.frontiers_m.iter().map(|&p| SizedPrimitive {
+            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
+            size: Vector3::splat(1.2 * cell),
+            color: c,
+        }));
+        entities.push(e);
+    }
+    if !plan.regions_m.is_empty() {
+        let mut e = SceneEntity::new(format!("robot_{}/regions", robot.id), time);
+        let c = color.alpha(0.45);
+        e.cubes.extend(plan.regions_m.iter().map(|&p| SizedPrimitive {
+            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
+            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.5 * cell },
+            color: c,
+        }));
+        entities.push(e);
+    }
+    SceneUpdate { deletions: delete_all(time), entities }
+}
+
+/// Builds the `/corridors` update at `time`: every corridor (`corridor_<a>_<b>`), after
+/// deleting every entity of the topic, as [`plan_update`] does. The caller checks that the
+/// corridors name robots of the frame ([`check_frame`]).
+///
+/// # Complexity
+/// `O(corridor cells)`.
+pub fn corridors_update(corridors: &[CorridorDraw], time: Time, style: &SceneStyle) -> SceneUpdate {
+    let cell = style.cell_m;
+    let mut entities = Vec::with_capacity(corridors.len());
+    for corridor in corridors {
         let (Some(&first), Some(&last)) = (corridor.points_m.first(), corridor.points_m.last())
         else {
             continue;
         };
         let mut e = SceneEntity::new(format!("corridor_{}_{}", corridor.a, corridor.b), time);
-        e.lines.push(line(LINE_STRIP, vec![first, last], PATH_Z_CELLS * cell, 4.0, CORRIDOR_COLOR));
+        e.lines.push(line(LINE_STRIP, &[first, last], PATH_Z_CELLS * cell, 4.0, CORRIDOR_COLOR));
         e.spheres.extend(corridor.points_m.iter().map(|&p| SizedPrimitive {
             pose: Pose::at(Vector3::at(p, PATH_Z_CELLS * cell)),
             size: Vector3::splat(0.8 * cell),
@@ -578,32 +844,18 @@ pub fn scene_update(
         ));
         entities.push(e);
     }
-    if !frame.links.is_empty() {
-        let mut points = Vec::with_capacity(2 * frame.links.len());
-        for &(a, b) in &frame.links {
-            for id in [a, b] {
-                let Some(robot) = frame.robots.iter().find(|r| r.id == id) else {
-                    anyhow::bail!("link {a}-{b} names robot {id}, which is not in the frame");
-                };
-                points.push(robot.pos_m);
-            }
-        }
-        let mut e = SceneEntity::new("links".to_owned(), time);
-        e.lines.push(line(LINE_LIST, points, LINK_Z_CELLS * cell, 3.0, LINK_COLOR));
-        entities.push(e);
-    }
-    let deletions =
-        vec![SceneEntityDeletion { timestamp: time, kind: DELETE_ALL, id: String::new() }];
-    Ok(SceneUpdate { deletions, entities })
+    SceneUpdate { deletions: delete_all(time), entities }
 }
 
-fn push_robot(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, style: &SceneStyle) {
+fn delete_all(time: Time) -> Vec<SceneEntityDeletion> {
+    vec![SceneEntityDeletion { timestamp: time, kind: DELETE_ALL, id: String::new() }]
+}
+
+fn robot_body(robot: &RobotDraw, time: Time, style: &SceneStyle) -> SceneEntity {
     let cell = style.cell_m;
     let color = robot_color(robot.id);
     let diameter_m = style.robot_diameter_m();
-    let prefix = format!("robot_{}", robot.id);
-
-    let mut body = SceneEntity::new(prefix.clone(), time);
+    let mut body = SceneEntity::new(format!("robot_{}", robot.id), time);
     body.spheres.push(SizedPrimitive {
         pose: Pose::at(Vector3::at(robot.pos_m, diameter_m / 2.0)),
         size: Vector3::splat(diameter_m),
@@ -623,49 +875,12 @@ fn push_robot(entities: &mut Vec<SceneEntity>, robot: &RobotDraw, time: Time, st
         });
     }
     body.metadata.push(KeyValuePair { key: "waiting".into(), value: robot.waiting.to_string() });
-    entities.push(body);
-
-    if robot.path_m.len() >= 2 {
-        let mut e = SceneEntity::new(format!("{prefix}/path"), time);
-        e.lines.push(line(LINE_STRIP, robot.path_m.clone(), PATH_Z_CELLS * cell, 2.0, color));
-        entities.push(e);
-    }
-    if let Some(target) = robot.target_m {
-        let mut e = SceneEntity::new(format!("{prefix}/target"), time);
-        e.cylinders.push(CylinderPrimitive {
-            pose: Pose::at(Vector3::at(target, 0.15 * cell)),
-            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.3 * cell },
-            bottom_scale: 1.0,
-            top_scale: 1.0,
-            color: color.alpha(0.7),
-        });
-        entities.push(e);
-    }
-    if !robot.frontiers_m.is_empty() {
-        let mut e = SceneEntity::new(format!("{prefix}/frontiers"), time);
-        let c = color.lighten(0.35).alpha(0.9);
-        e.spheres.extend(robot.frontiers_m.iter().map(|&p| SizedPrimitive {
-            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
-            size: Vector3::splat(1.2 * cell),
-            color: c,
-        }));
-        entities.push(e);
-    }
-    if !robot.regions_m.is_empty() {
-        let mut e = SceneEntity::new(format!("{prefix}/regions"), time);
-        let c = color.alpha(0.45);
-        e.cubes.extend(robot.regions_m.iter().map(|&p| SizedPrimitive {
-            pose: Pose::at(Vector3::at(p, MARKER_Z_CELLS * cell)),
-            size: Vector3 { x: 2.5 * cell, y: 2.5 * cell, z: 0.5 * cell },
-            color: c,
-        }));
-        entities.push(e);
-    }
+    body
 }
 
 fn line(
     kind: u8,
-    points_m: Vec<[f64; 2]>,
+    points_m: &[[f64; 2]],
     z_m: f64,
     thickness_px: f64,
     color: Color,
@@ -675,7 +890,7 @@ fn line(
         pose: Pose::at(Vector3::at([0.0, 0.0], 0.0)),
         thickness: thickness_px,
         scale_invariant: true,
-        points: points_m.into_iter().map(|p| Vector3::at(p, z_m)).collect(),
+        points: points_m.iter().map(|&p| Vector3::at(p, z_m)).collect(),
         color,
         colors: [],
         indices: [],
@@ -857,9 +1072,7 @@ mod tests {
         // Foxglove rows go +y from the pose origin, so the north row is the last one and
         // its east end is the very last byte.
         let mut enc = GridEncoder::default();
-        let mut out = Vec::new();
-        enc.truth_json(&ne_corner_truth(), Time::from_ns(0), &mut out).unwrap();
-        let (v, data) = decode(&out);
+        let (v, data) = decode(enc.truth_json(&ne_corner_truth(), Time::from_ns(0)).unwrap());
         assert_eq!(data.len(), 12);
         assert_eq!(data[11], TRUTH_OCCUPIED);
         assert!(data[..11].iter().all(|&b| b == TRUTH_FREE));
@@ -883,9 +1096,7 @@ mod tests {
             .collect();
         let belief = BeliefGrid::from_cells(geom, cells).unwrap();
         let mut enc = GridEncoder::default();
-        let mut out = Vec::new();
-        enc.belief_json(&belief, Time::from_ns(0), &mut out).unwrap();
-        let (v, data) = decode(&out);
+        let (v, data) = decode(enc.belief_json(&belief, Time::from_ns(0)).unwrap());
         let stride = v["row_stride"].as_u64().unwrap() as usize;
         let size = v["cell_size"]["x"].as_f64().unwrap();
         let origin = [
@@ -903,6 +1114,100 @@ mod tests {
     }
 
     #[test]
+    fn hand_written_grid_json_parses_with_padding() {
+        // 4 x 2 = 8 cells: base64 needs one padding character.
+        let geom = GridGeometry::new(4, 2, 1.0, [0.0, 0.0]).unwrap();
+        let belief = BeliefGrid::unknown(geom);
+        let mut enc = GridEncoder::default();
+        let out = enc.belief_json(&belief, Time::from_ns(3)).unwrap();
+        assert!(out.starts_with(b"{\"timestamp\":") && out.ends_with(b"=\"}"));
+        let (v, data) = decode(out);
+        assert_eq!(data, [BELIEF_UNKNOWN; 8]);
+        assert!(v["data"].as_str().unwrap().ends_with('='));
+        assert_eq!(v["timestamp"]["nsec"], 3);
+        assert_eq!(v.as_object().unwrap().len(), 9, "the eight header fields and data");
+    }
+
+    #[test]
+    fn incremental_base64_equals_a_fresh_encoding() {
+        use rand::Rng as _;
+        use rand_chacha::rand_core::SeedableRng as _;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut enc = GridEncoder::default();
+        // Sizes that are and are not multiples of 3 and of a block, and changes of size.
+        for (w, h) in [(7, 5), (31, 29), (64, 3), (31, 29), (200, 9)] {
+            let geom = GridGeometry::new(w, h, 0.5, [1.0, 2.0]).unwrap();
+            let mut belief = BeliefGrid::unknown(geom);
+            for round in 0..12 {
+                // None, one (first or last cell) or many changed cells.
+                let changes = [0, 1, 1, geom.len() / 7][round % 4];
+                for c in 0..changes {
+                    let i = match (round, c) {
+                        (1, _) => 0,
+                        (2, _) => geom.len() - 1,
+                        _ => rng.random_range(0..geom.len()),
+                    };
+                    let b =
+                        [Belief::Free, Belief::Occupied, Belief::Unknown][rng.random_range(0..3)];
+                    belief.set(i, b);
+                }
+                // Times of 1 to 13 digits, so the header changes length both ways.
+                let time = Time::from_ns(7 * 10u64.pow([0, 12, 3, 9][round % 4]) + round as u64);
+                let fresh = GridEncoder::default().belief_json(&belief, time).unwrap().to_vec();
+                let incremental = enc.belief_json(&belief, time).unwrap();
+                assert_eq!(
+                    std::str::from_utf8(incremental).unwrap(),
+                    std::str::from_utf8(&fresh).unwrap(),
+                    "{w} x {h}, round {round}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn short_floats_parse_back_to_the_same_value() {
+        use rand::Rng as _;
+        use rand_chacha::rand_core::SeedableRng as _;
+        let text = |v: f64| {
+            let mut out = Vec::new();
+            write_json(&mut out, &v).unwrap();
+            String::from_utf8(out).unwrap()
+        };
+        // The fast path, as serde_json itself would write these.
+        for (v, want) in [
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
+            (0.5, "0.5"),
+            (123.5, "123.5"),
+            (-7.25, "-7.25"),
+            (0.12, "0.12"),
+            (0.001, "0.001"),
+            (999_999_999.999, "999999999.999"),
+        ] {
+            assert_eq!(text(v), want, "{v}");
+            assert_eq!(text(v), serde_json::to_string(&v).unwrap(), "{v}");
+        }
+        // Other values fall back to serde_json's own text.
+        for v in [0.0001, 1.0 / 3.0, 1e9, 1e300, -2.5e-8, 0.1 + 0.2] {
+            assert_eq!(text(v), serde_json::to_string(&v).unwrap(), "{v}");
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..20_000 {
+            let n: i64 = rng.random_range(-2_000_000_000_000..2_000_000_000_000);
+            let scale = [1.0, 10.0, 100.0, 1000.0, 20.0, 1e4][rng.random_range(0..6)];
+            for v in [n as f64 / scale, n as f64 / scale * 0.05 + 0.025, rng.random::<f64>()] {
+                // Rust's parser is correctly rounded (serde_json's may be off by one ulp
+                // without its `float_roundtrip` feature).
+                let back: f64 = text(v).parse().unwrap();
+                assert_eq!(back.to_bits(), v.to_bits(), "{v} written as {}", text(v));
+                // And it is the very text serde_json writes: the shortest that parses back.
+                assert_eq!(text(v), serde_json::to_string(&v).unwrap(), "{v}");
+            }
+        }
+    }
+
+    #[test]
     fn belief_bytes_follow_the_documented_values() {
         assert_eq!(
             [Belief::Unknown, Belief::Free, Belief::Occupied].map(belief_byte),
@@ -913,9 +1218,8 @@ mod tests {
     #[test]
     fn encoder_reuse_gives_identical_output() {
         let mut enc = GridEncoder::default();
-        let (mut a, mut b) = (Vec::new(), Vec::new());
-        enc.truth_json(&ne_corner_truth(), Time::from_ns(7), &mut a).unwrap();
-        enc.truth_json(&ne_corner_truth(), Time::from_ns(7), &mut b).unwrap();
+        let a = enc.truth_json(&ne_corner_truth(), Time::from_ns(7)).unwrap().to_vec();
+        let b = enc.truth_json(&ne_corner_truth(), Time::from_ns(7)).unwrap();
         assert_eq!(a, b);
     }
 
@@ -930,11 +1234,13 @@ mod tests {
                 RobotDraw {
                     id: 0,
                     pos_m: [1.5, 2.5],
-                    path_m: vec![[1.5, 2.5], [2.5, 2.5], [3.5, 3.5]],
-                    target_m: Some([3.5, 3.5]),
-                    frontiers_m: vec![[5.5, 5.5], [6.5, 1.5]],
-                    regions_m: vec![[6.5, 5.5]],
                     waiting: false,
+                    plan: PlanDraw {
+                        path_m: vec![[1.5, 2.5], [2.5, 2.5], [3.5, 3.5]],
+                        target_m: Some([3.5, 3.5]),
+                        frontiers_m: vec![[5.5, 5.5], [6.5, 1.5]],
+                        regions_m: vec![[6.5, 5.5]],
+                    },
                 },
                 RobotDraw { id: 1, pos_m: [8.5, 8.5], waiting: true, ..RobotDraw::default() },
             ],
@@ -943,43 +1249,66 @@ mod tests {
         }
     }
 
+    fn ids(update: &SceneUpdate) -> Vec<&str> {
+        update.entities.iter().map(|e| e.id.as_str()).collect()
+    }
+
     #[test]
     fn scene_ids_are_stable_and_the_topic_is_cleared_first() {
         let style = SceneStyle { cell_m: 1.0 };
         let update = scene_update(&frame(), Time::from_ns(5), &style).unwrap();
-        let ids: Vec<&str> = update.entities.iter().map(|e| e.id.as_str()).collect();
-        assert_eq!(
-            ids,
-            [
-                "robot_0",
-                "robot_0/path",
-                "robot_0/target",
-                "robot_0/frontiers",
-                "robot_0/regions",
-                "robot_1",
-                "corridor_0_1",
-                "links"
-            ]
-        );
+        assert_eq!(ids(&update), ["robot_0", "robot_1", "links"]);
         assert_eq!(update.deletions.len(), 1);
         assert_eq!(update.deletions[0].kind, DELETE_ALL);
         let again = scene_update(&frame(), Time::from_ns(6), &style).unwrap();
-        let ids_again: Vec<&str> = again.entities.iter().map(|e| e.id.as_str()).collect();
-        assert_eq!(ids, ids_again);
+        assert_eq!(ids(&update), ids(&again));
         // The link joins the two robots' positions.
-        let link = &update.entities[7].lines[0];
+        let link = &update.entities[2].lines[0];
         assert_eq!((link.points[0].x, link.points[1].x), (1.5, 8.5));
         // Robots differ in colour.
-        assert_ne!(update.entities[0].spheres[0].color, update.entities[5].spheres[0].color);
-        assert_eq!(update.entities[5].texts[0].text, "R1 waiting");
+        assert_ne!(update.entities[0].spheres[0].color, update.entities[1].spheres[0].color);
+        assert_eq!(update.entities[1].texts[0].text, "R1 waiting");
     }
 
     #[test]
-    fn links_to_unknown_robots_are_reported() {
+    fn plans_and_corridors_hold_the_whole_picture_under_stable_ids() {
+        let style = SceneStyle { cell_m: 1.0 };
+        let f = frame();
+        let update = plan_update(&f.robots[0], Time::from_ns(5), &style);
+        assert_eq!(ids(&update), ["robot_0/path", "robot_0/target"]);
+        assert_eq!(update.deletions[0].kind, DELETE_ALL);
+        assert_eq!(update.entities[0].lines[0].points.len(), 3);
+        let known = frontiers_update(&f.robots[0], Time::from_ns(5), &style);
+        assert_eq!(ids(&known), ["robot_0/frontiers", "robot_0/regions"]);
+        assert_eq!(known.deletions[0].kind, DELETE_ALL);
+        assert_eq!(known.entities[0].spheres.len(), 2);
+        assert_eq!(known.entities[1].cubes.len(), 1);
+        // A robot without a plan clears its topics.
+        for cleared in [
+            plan_update(&f.robots[1], Time::from_ns(6), &style),
+            frontiers_update(&f.robots[1], Time::from_ns(6), &style),
+        ] {
+            assert!(cleared.entities.is_empty());
+            assert_eq!(cleared.deletions.len(), 1);
+        }
+        let corridors = corridors_update(&f.corridors, Time::from_ns(5), &style);
+        assert_eq!(ids(&corridors), ["corridor_0_1"]);
+        assert_eq!(corridors.entities[0].spheres.len(), 2);
+        assert_eq!(corridors.entities[0].texts[0].text, "C0-1");
+        assert_eq!(corridors.deletions[0].kind, DELETE_ALL);
+    }
+
+    #[test]
+    fn links_and_corridors_to_unknown_robots_are_reported() {
+        let style = SceneStyle { cell_m: 1.0 };
         let mut f = frame();
         f.links.push((1, 7));
-        let err = scene_update(&f, Time::from_ns(0), &SceneStyle { cell_m: 1.0 }).unwrap_err();
+        let err = scene_update(&f, Time::from_ns(0), &style).unwrap_err();
         assert_eq!(err.to_string(), "link 1-7 names robot 7, which is not in the frame");
+        let mut f = frame();
+        f.corridors[0].b = 4;
+        let err = scene_update(&f, Time::from_ns(0), &style).unwrap_err();
+        assert_eq!(err.to_string(), "corridor 0-4 names robot 4, which is not in the frame");
     }
 
     #[test]

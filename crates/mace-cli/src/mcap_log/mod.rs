@@ -9,6 +9,9 @@
 //! | `/map/truth`        | `foxglove.Grid`            | once, at step 0                  |
 //! | `/robot_<k>/belief` | `foxglove.Grid`            | when the caller asks             |
 //! | `/scene`            | `foxglove.SceneUpdate`     | with every [`TrialLog::scene`]   |
+//! | `/robot_<k>/plan`   | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when robot `k`'s path or target changed |
+//! | `/robot_<k>/frontiers` | `foxglove.SceneUpdate`  | by [`TrialLog::scene`] when robot `k`'s frontiers or regions changed |
+//! | `/corridors`        | `foxglove.SceneUpdate`     | by [`TrialLog::scene`] when the corridors changed |
 //! | `/tf`               | `foxglove.FrameTransforms` | with every [`TrialLog::scene`]   |
 //! | `/events`           | `foxglove.Log`             | per event                        |
 //! | `/metrics`          | `mace.Metrics`             | per step the caller reports      |
@@ -16,14 +19,20 @@
 //! Time is simulated: the log time, the publish time and every `timestamp` field of a
 //! message written for step `s` are `s × step_duration_s`. The writer knows nothing of the
 //! simulation; callers hand it plain grids and [`SceneFrame`]s. It does not decide how often
-//! beliefs are written, which is the caller's trade between file size and detail.
+//! beliefs are written, which is the caller's trade between file size and detail. It does
+//! leave out plan, frontier and corridor messages that would repeat the topic's previous
+//! one: paths, frontiers, regions and corridors are most of a scene's bytes and change only
+//! when a robot replans or a window is scheduled, while robots move every step (and paths
+//! change about twice as often as frontiers, hence their separate topics). These topics are
+//! added to the file with their first message, so a log that never draws them (a summary
+//! log) does not list them.
 
 mod messages;
 mod schemas;
 #[cfg(test)]
 mod tests;
 
-pub use messages::{CorridorDraw, EventLevel, MetricsFrame, RobotDraw, SceneFrame};
+pub use messages::{CorridorDraw, EventLevel, MetricsFrame, PlanDraw, RobotDraw, SceneFrame};
 
 use anyhow::{Context as _, ensure};
 use mace_core::{BeliefGrid, TruthGrid};
@@ -35,8 +44,10 @@ use std::path::Path;
 
 /// Topic of the ground-truth grid.
 pub const TOPIC_TRUTH: &str = "/map/truth";
-/// Topic of scene updates.
+/// Topic of the scene's moving part: robots and links.
 pub const TOPIC_SCENE: &str = "/scene";
+/// Topic of the communication corridors.
+pub const TOPIC_CORRIDORS: &str = "/corridors";
 /// Topic of transforms.
 pub const TOPIC_TF: &str = "/tf";
 /// Topic of event lines.
@@ -47,6 +58,37 @@ pub const TOPIC_METRICS: &str = "/metrics";
 /// Topic of robot `k`'s belief grid.
 pub fn belief_topic(k: usize) -> String {
     format!("/robot_{k}/belief")
+}
+
+/// Topic of robot `k`'s plan: path and target.
+pub fn plan_topic(k: usize) -> String {
+    format!("/robot_{k}/plan")
+}
+
+/// Topic of the frontiers and regions robot `k` knows.
+pub fn frontiers_topic(k: usize) -> String {
+    format!("/robot_{k}/frontiers")
+}
+
+/// A scene topic written only when its content changes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum SlowTopic {
+    /// `/robot_<k>/plan`.
+    Plan(usize),
+    /// `/robot_<k>/frontiers`.
+    Frontiers(usize),
+    /// `/corridors`.
+    Corridors,
+}
+
+impl SlowTopic {
+    fn name(self) -> String {
+        match self {
+            SlowTopic::Plan(k) => plan_topic(k),
+            SlowTopic::Frontiers(k) => frontiers_topic(k),
+            SlowTopic::Corridors => TOPIC_CORRIDORS.to_owned(),
+        }
+    }
 }
 
 /// Message encoding of every channel (MCAP well-known value).
@@ -79,6 +121,10 @@ struct Channels {
     truth: u16,
     beliefs: Vec<u16>,
     scene: u16,
+    /// The channels of the slow scene topics, each added with its first message.
+    slow: BTreeMap<SlowTopic, u16>,
+    /// Schema id of `foxglove.SceneUpdate`, for adding those.
+    scene_schema: u16,
     tf: u16,
     events: u16,
     metrics: u16,
@@ -87,8 +133,10 @@ struct Channels {
 /// One trial's MCAP log, written message by message, finished with [`TrialLog::finish`].
 ///
 /// Every method that writes names the log (its file name) and the topic in its error.
-/// Writing allocates little: grids go through reused buffers, and each message is
-/// serialised into one reused buffer before the MCAP writer copies it into its chunk.
+/// Writing allocates little: each grid topic has its own encoder, whose buffer is the
+/// message (a robot's belief is encoded against its previous one, see `GridEncoder`), and
+/// every other message is serialised into one reused buffer before the MCAP writer copies
+/// it into its chunk.
 pub struct TrialLog<W: Write + Seek> {
     writer: mcap::Writer<W>,
     /// Names the log in errors, usually its path.
@@ -97,9 +145,15 @@ pub struct TrialLog<W: Write + Seek> {
     channels: Channels,
     /// Next sequence number, by channel id.
     sequences: BTreeMap<u16, u32>,
-    grids: GridEncoder,
+    /// One encoder per belief topic, by robot: each keeps its robot's previous belief.
+    beliefs: Vec<GridEncoder>,
     json: Vec<u8>,
     style: SceneStyle,
+    /// What each robot's plan and frontier topics show now (nothing before their first
+    /// message).
+    plans_shown: Vec<PlanDraw>,
+    /// What `/corridors` shows now.
+    corridors_shown: Vec<CorridorDraw>,
 }
 
 impl<W: Write + Seek> std::fmt::Debug for TrialLog<W> {
@@ -187,6 +241,8 @@ impl<W: Write + Seek> TrialLog<W> {
                 .map(|k| channel(grid, &belief_topic(k)))
                 .collect::<anyhow::Result<_>>()?,
             scene: channel(scene, TOPIC_SCENE)?,
+            slow: BTreeMap::new(),
+            scene_schema: scene,
             tf: channel(tf, TOPIC_TF)?,
             events: channel(log, TOPIC_EVENTS)?,
             metrics: channel(metrics, TOPIC_METRICS)?,
@@ -197,9 +253,11 @@ impl<W: Write + Seek> TrialLog<W> {
             step_ns: step_ns as u64,
             channels,
             sequences: BTreeMap::new(),
-            grids: GridEncoder::default(),
+            beliefs: (0..robot_count).map(|_| GridEncoder::default()).collect(),
             json: Vec::new(),
             style: SceneStyle { cell_m: options.cell_size_m },
+            plans_shown: vec![PlanDraw::default(); robot_count],
+            corridors_shown: Vec::new(),
         })
     }
 
@@ -213,12 +271,19 @@ impl<W: Write + Seek> TrialLog<W> {
     /// # Errors
     /// When the message cannot be written.
     pub fn truth(&mut self, step: u64, truth: &TruthGrid) -> anyhow::Result<()> {
-        let time = Time::from_ns(self.time_ns(step));
-        self.json.clear();
-        self.grids
-            .truth_json(truth, time, &mut self.json)
-            .map_err(anyhow::Error::from)
-            .and_then(|()| self.emit(self.channels.truth, step))
+        let time_ns = self.time_ns(step);
+        let mut encoder = GridEncoder::default();
+        encoder
+            .truth_json(truth, Time::from_ns(time_ns))
+            .and_then(|json| {
+                write_message(
+                    &mut self.writer,
+                    &mut self.sequences,
+                    self.channels.truth,
+                    time_ns,
+                    json,
+                )
+            })
             .with_context(|| format!("{}: writing {TOPIC_TRUTH} at step {step}", self.label))
     }
 
@@ -228,8 +293,9 @@ impl<W: Write + Seek> TrialLog<W> {
     /// When `robot` is not below the robot count given at creation, or on a write failure.
     ///
     /// # Complexity
-    /// `O(cells)`; encoding a 250 x 250 grid takes about 0.2 ms in a release build, before
-    /// zstd compresses it with its chunk.
+    /// `O(cells)`: the cells are mapped and compared with this robot's previous belief, and
+    /// only the blocks that differ are base64-encoded again; zstd then compresses the
+    /// message with its chunk (consecutive beliefs of a robot cost it little).
     pub fn belief(&mut self, step: u64, robot: usize, belief: &BeliefGrid) -> anyhow::Result<()> {
         let label = &self.label;
         let Some(&channel) = self.channels.beliefs.get(robot) else {
@@ -238,33 +304,103 @@ impl<W: Write + Seek> TrialLog<W> {
                 self.channels.beliefs.len()
             );
         };
-        let time = Time::from_ns(self.time_ns(step));
-        self.json.clear();
-        self.grids
-            .belief_json(belief, time, &mut self.json)
-            .map_err(anyhow::Error::from)
-            .and_then(|()| self.emit(channel, step))
+        let time_ns = self.time_ns(step);
+        // The encoder's own buffer is the message: it goes to the MCAP writer uncopied.
+        self.beliefs[robot]
+            .belief_json(belief, Time::from_ns(time_ns))
+            .and_then(|json| {
+                write_message(&mut self.writer, &mut self.sequences, channel, time_ns, json)
+            })
             .with_context(|| {
                 format!("{}: writing {} at step {step}", self.label, belief_topic(robot))
             })
     }
 
-    /// Writes `/scene` for `frame` and `/tf` with each robot's frame.
+    /// Writes `/scene` for `frame` and `/tf` with each robot's frame, then, for each robot,
+    /// `/robot_<k>/plan` when its path or target and `/robot_<k>/frontiers` when its
+    /// frontiers or regions differ from what that topic shows, and `/corridors` when the
+    /// corridors differ from what it shows. Before a topic's first message it shows
+    /// nothing, so empty plans are never written; a robot missing from `frame` keeps its
+    /// plan on screen.
     ///
     /// # Errors
-    /// When a link or corridor names a robot that is not in the frame, or on a write failure.
+    /// When a link or corridor names a robot that is not in the frame, when a robot id is
+    /// not below the robot count given at creation, or on a write failure.
+    ///
+    /// # Complexity
+    /// `O(robots · (robots + links) + plan points)`: plans are compared point by point,
+    /// and formatted only when they changed.
     pub fn scene(&mut self, step: u64, frame: &SceneFrame) -> anyhow::Result<()> {
         let time = Time::from_ns(self.time_ns(step));
-        let result = (|| {
+        let result = (|| -> anyhow::Result<()> {
+            let robots = self.plans_shown.len();
+            if let Some(r) = frame.robots.iter().find(|r| r.id >= robots) {
+                anyhow::bail!(
+                    "robot {} has no plan channel (the log was created for {robots} robots)",
+                    r.id
+                );
+            }
             let update = messages::scene_update(frame, time, &self.style)?;
             self.json.clear();
-            serde_json::to_writer(&mut self.json, &update)?;
+            messages::write_json(&mut self.json, &update)?;
             self.emit(self.channels.scene, step)?;
             self.json.clear();
-            serde_json::to_writer(&mut self.json, &messages::frame_transforms(frame, time))?;
-            self.emit(self.channels.tf, step)
+            messages::write_json(&mut self.json, &messages::frame_transforms(frame, time))?;
+            self.emit(self.channels.tf, step)?;
+            for robot in &frame.robots {
+                let (shown, plan) = (&self.plans_shown[robot.id], &robot.plan);
+                let route = shown.path_m != plan.path_m || shown.target_m != plan.target_m;
+                let known =
+                    shown.frontiers_m != plan.frontiers_m || shown.regions_m != plan.regions_m;
+                if route {
+                    let update = messages::plan_update(robot, time, &self.style);
+                    self.write_slow(SlowTopic::Plan(robot.id), &update, step)?;
+                }
+                if known {
+                    let update = messages::frontiers_update(robot, time, &self.style);
+                    self.write_slow(SlowTopic::Frontiers(robot.id), &update, step)?;
+                }
+                if route || known {
+                    self.plans_shown[robot.id].clone_from(plan);
+                }
+            }
+            if self.corridors_shown != frame.corridors {
+                let update = messages::corridors_update(&frame.corridors, time, &self.style);
+                self.write_slow(SlowTopic::Corridors, &update, step)?;
+                self.corridors_shown.clone_from(&frame.corridors);
+            }
+            Ok(())
         })();
         result.with_context(|| format!("{}: writing {TOPIC_SCENE} at step {step}", self.label))
+    }
+
+    /// Writes `update` on the slow scene topic `topic`, adding its channel the first time.
+    fn write_slow(
+        &mut self,
+        topic: SlowTopic,
+        update: &messages::SceneUpdate,
+        step: u64,
+    ) -> anyhow::Result<()> {
+        let channel = match self.channels.slow.get(&topic) {
+            Some(&channel) => channel,
+            None => {
+                let name = topic.name();
+                let channel = self
+                    .writer
+                    .add_channel(
+                        self.channels.scene_schema,
+                        &name,
+                        MESSAGE_ENCODING,
+                        &BTreeMap::new(),
+                    )
+                    .with_context(|| format!("cannot write channel {name}"))?;
+                self.channels.slow.insert(topic, channel);
+                channel
+            }
+        };
+        self.json.clear();
+        messages::write_json(&mut self.json, update)?;
+        self.emit(channel, step)
     }
 
     /// Writes one `/events` line, e.g. `link up 0-1` or `window missed 0-2 (missed=3)`.
@@ -274,7 +410,7 @@ impl<W: Write + Seek> TrialLog<W> {
     pub fn event(&mut self, step: u64, level: EventLevel, text: &str) -> anyhow::Result<()> {
         let time = Time::from_ns(self.time_ns(step));
         self.json.clear();
-        serde_json::to_writer(&mut self.json, &LogMsg::new(time, level, text))
+        messages::write_json(&mut self.json, &LogMsg::new(time, level, text))
             .map_err(anyhow::Error::from)
             .and_then(|()| self.emit(self.channels.events, step))
             .with_context(|| format!("{}: writing {TOPIC_EVENTS} at step {step}", self.label))
@@ -293,7 +429,7 @@ impl<W: Write + Seek> TrialLog<W> {
             Err(anyhow::anyhow!("coverage {bad} is not a fraction in [0, 1]"))
         } else {
             self.json.clear();
-            serde_json::to_writer(&mut self.json, &MetricsMsg::new(time, step, frame))
+            messages::write_json(&mut self.json, &MetricsMsg::new(time, step, frame))
                 .map_err(anyhow::Error::from)
                 .and_then(|()| self.emit(self.channels.metrics, step))
         };
@@ -333,15 +469,26 @@ impl<W: Write + Seek> TrialLog<W> {
     /// Writes the serialised message in `self.json` on `channel` at `step`.
     fn emit(&mut self, channel: u16, step: u64) -> anyhow::Result<()> {
         let time_ns = self.time_ns(step);
-        let sequence = self.sequences.entry(channel).or_insert(0);
-        let header = mcap::records::MessageHeader {
-            channel_id: channel,
-            sequence: *sequence,
-            log_time: time_ns,
-            publish_time: time_ns,
-        };
-        *sequence = sequence.wrapping_add(1);
-        self.writer.write_to_known_channel(&header, &self.json)?;
-        Ok(())
+        write_message(&mut self.writer, &mut self.sequences, channel, time_ns, &self.json)
     }
+}
+
+/// Writes the message `json` on `channel` at `time_ns`, numbering it from `sequences`.
+fn write_message<W: Write + Seek>(
+    writer: &mut mcap::Writer<W>,
+    sequences: &mut BTreeMap<u16, u32>,
+    channel: u16,
+    time_ns: u64,
+    json: &[u8],
+) -> anyhow::Result<()> {
+    let sequence = sequences.entry(channel).or_insert(0);
+    let header = mcap::records::MessageHeader {
+        channel_id: channel,
+        sequence: *sequence,
+        log_time: time_ns,
+        publish_time: time_ns,
+    };
+    *sequence = sequence.wrapping_add(1);
+    writer.write_to_known_channel(&header, json)?;
+    Ok(())
 }
