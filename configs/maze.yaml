@@ -1,5 +1,7 @@
 # Parameters for the shipped map `maze` (see docs/config.md for every field: unit, default, meaning).
 # Shared by all three strategies; `mace run --map maze` uses this file unless --config is given.
+# windows.interval_steps, lookahead_steps and missed_limit were tuned on seeds 100-119
+# (docs/tuning.md); everything else is SimConfig::scaled_for(the map's size).
 team_size: 3
 lidar_range_m: 200.0
 gain_range_m: 60.0
@@ -30,8 +32,8 @@ exploration:
     alignment: 0.5
     spread: 0.3
 windows:
-  interval_steps: 150
-  lookahead_steps: 60
+  interval_steps: 450
+  lookahead_steps: 68
   slack_steps: 20
   wait_steps: 20
   missed_limit: 2

@@ -216,6 +216,7 @@ struct Effort {
     wait: f64,
     redundant: f64,
     link_ups: f64,
+    attended: f64,
     scheduled: f64,
     successful: f64,
     missed: f64,
@@ -234,6 +235,7 @@ fn effort(records: &[&TrialRecord], map: &str, s: Strategy) -> Effort {
         e.wait += c.wait_steps as f64;
         e.redundant += c.redundant_cells as f64;
         e.link_ups += f64::from(c.link_ups);
+        e.attended += f64::from(c.windows_attended);
         e.scheduled += f64::from(c.windows_scheduled);
         e.successful += f64::from(c.windows_successful);
         e.missed += f64::from(c.windows_missed);
@@ -249,6 +251,7 @@ fn effort(records: &[&TrialRecord], map: &str, s: Strategy) -> Effort {
         wait: e.wait / n,
         redundant: e.redundant / n,
         link_ups: e.link_ups / n,
+        attended: e.attended / n,
         scheduled: e.scheduled / n,
         successful: e.successful / n,
         missed: e.missed / n,
@@ -581,33 +584,75 @@ fn results_markdown(
         let op = effort(records, m, Strategy::Opportunistic);
         let spent = 100.0 * (mc.travel + mc.wait) / mc.robot_steps.max(1.0);
         let red_cut = improvement(mc.redundant, op.redundant.max(1.0));
-        let verdict = if r.1 >= 0.0 { "beats" } else { "loses to" };
+        // Each window has two robots that may go for it.
+        let attempted = 100.0 * mc.attended / (2.0 * mc.scheduled).max(1.0);
+        let succeeded = 100.0 * mc.successful / mc.scheduled.max(1.0);
+        let verdict = if r.1.abs() < 2.0 {
+            format!(
+                "is within {:.1} % of Opportunistic on the mean (a tie at this sample size)",
+                r.1.abs()
+            )
+        } else if r.1 > 0.0 {
+            format!("beats Opportunistic by {:.1} % on the mean", r.1)
+        } else {
+            format!("loses to Opportunistic by {:.1} % on the mean", -r.1)
+        };
+        let tail = if r.2 - r.1 > 2.0 {
+            format!(
+                " On the worst 25 % of starts it does {:.1} points better than on the mean ({:+.1} %): the windows keep the slowest trials from the long redundant tails Opportunistic suffers.",
+                r.2 - r.1,
+                r.2
+            )
+        } else {
+            format!(" On the worst 25 % of starts the difference is {:+.1} %.", r.2)
+        };
         let _ = writeln!(
             md,
-            "- **{m}**: MACE {verdict} Opportunistic by {:.1} % on the mean. Its robots spend {spent:.0} % of \
-             their robot-steps heading for or waiting on teammates; {:.0} of {:.0} windows per trial succeed \
-             ({:.1} forced rendezvous), and it senses {red_cut:.0} % fewer redundant cells than Opportunistic. {}",
-            r.1.abs(),
-            mc.successful,
-            mc.scheduled,
-            mc.forced,
-            if r.1 >= 0.0 {
-                "The exchanges it buys save more exploring than the detours cost."
-            } else if red_cut > 0.0 {
-                "The windows do cut redundant exploration, but the detours and waits cost more robot time than the redundancy they save."
-            } else {
-                "The windows cost robot time without cutting redundant exploration."
-            }
+            "- **{m}**: MACE {verdict}. {succeeded:.0} % of its windows succeed ({:.0} of {:.0} per trial) and its robots \
+             went to the corridor for {attempted:.0} % of the windows they had; the windows cost {spent:.0} % of its \
+             robot-steps (heading for or waiting on teammates, {:.1} forced rendezvous per trial) and cut redundantly \
+             sensed cells by {red_cut:.0} % against Opportunistic.{tail}",
+            mc.successful, mc.scheduled, mc.forced,
         );
     }
+    let names = |pick: &dyn Fn(&(String, f64, f64, f64, f64, Option<f64>)) -> bool| -> String {
+        let v: Vec<&str> = rows.iter().filter(|r| pick(r)).map(|r| r.0.as_str()).collect();
+        if v.is_empty() { "none".to_string() } else { v.join(", ") }
+    };
+    let losses = names(&|r| r.1 <= -2.0);
+    let gains = names(&|r| r.1 >= 2.0);
+    let ties = names(&|r| r.1.abs() < 2.0);
+    let tails = names(&|r| r.2 - r.1 > 2.0);
+    let rendezvous_wins: Vec<&str> = stats
+        .iter()
+        .filter(|m| {
+            let get = |s: Strategy| m.strategies.iter().find(|(x, _)| *x == s).map(|(_, f)| f.mean);
+            matches!((get(Strategy::Rendezvous), get(Strategy::Opportunistic)), (Some(r), Some(o)) if r < o)
+        })
+        .map(|m| m.map.as_str())
+        .collect();
+    let _ = writeln!(
+        md,
+        "\n**Reading the numbers.** MACE is slower than Opportunistic on the mean on: {losses}; faster on: {gains}; \
+         within 2 % on: {ties}. Its worst 25 % of starts fare at least 2 points better than its mean on: {tails}. \
+         A window pays only when both robots of a pair reach the corridor in time. The corridor is fixed at the \
+         encounter between where the two are expected to explore; after `Δc` steps of exploring away from each other \
+         the robots are seldom within the lookahead budget of it, so most windows pass without an attempt (the \
+         attempt and success rates above), and an attempt whose partner does not come costs the detour and the wait. \
+         Those costs are paid on every map; what the extra exchanges save is largest where encounters are rarest \
+         (lowest `P_encounter`: {lowest_p}) and in the unlucky starts, where Opportunistic robots re-explore each \
+         other's ground for longest. Rendezvous, which forces whole-team meetings, is faster than Opportunistic on \
+         the mean on: {}. The paper's MACE gains (SPEC §10) are compared map by map in the side-by-side table above.",
+        if rendezvous_wins.is_empty() { "none".to_string() } else { rendezvous_wins.join(", ") }
+    );
     let _ = writeln!(md, "\n## Tuning\n");
     let _ = writeln!(
         md,
         "The configs in [`configs/`](../configs/) were chosen by runs on seeds 100–119, never on the reported \
-         seeds {seeds}: the sweep varied `windows.interval_steps` (Δc), `windows.lookahead_steps` (δ), \
-         `windows.missed_limit`, the waits and `exploration.map_change_cells`, which MACE and Rendezvous share \
-         (Δc sets both the MACE window interval and the Rendezvous meeting interval); exploration weights and \
-         sensing are the same for all strategies. The per-map choices and the sweep are recorded in \
+         seeds {seeds}: the sweep varied `windows.interval_steps` (Δc), `windows.lookahead_steps` (δ) and \
+         `windows.missed_limit`; Δc is shared with Rendezvous (it sets both the MACE window interval and the \
+         Rendezvous meeting interval), and everything else (exploration weights, sensing, radii) is the size-scaled \
+         default, the same for all strategies. The per-map choices and the sweep are recorded in \
          [`docs/tuning.md`](tuning.md)."
     );
     md
