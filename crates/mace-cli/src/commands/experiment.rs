@@ -206,6 +206,16 @@ fn remove_svgs(files: &[PathBuf]) {
     }
 }
 
+/// MACE's improvement over the baselines on one map, percent (positive: MACE is faster).
+struct Improvement {
+    map: String,
+    vs_opportunistic: f64,
+    vs_opportunistic_worst: f64,
+    vs_rendezvous: f64,
+    vs_rendezvous_worst: f64,
+    paper: Option<f64>,
+}
+
 /// Per map and strategy: means over trials of the effort counters.
 #[derive(Debug, Clone, Copy, Default)]
 struct Effort {
@@ -388,22 +398,22 @@ fn results_markdown(
         };
         let paper =
             PAPER_IMPROVEMENT_VS_OPPORTUNISTIC.iter().find(|(n, _)| *n == m.map).map(|(_, v)| *v);
-        let row = (
-            m.map.clone(),
-            improvement(mc.mean, op.mean),
-            improvement(mc.worst25_mean, op.worst25_mean),
-            improvement(mc.mean, rv.mean),
-            improvement(mc.worst25_mean, rv.worst25_mean),
+        let row = Improvement {
+            map: m.map.clone(),
+            vs_opportunistic: improvement(mc.mean, op.mean),
+            vs_opportunistic_worst: improvement(mc.worst25_mean, op.worst25_mean),
+            vs_rendezvous: improvement(mc.mean, rv.mean),
+            vs_rendezvous_worst: improvement(mc.worst25_mean, rv.worst25_mean),
             paper,
-        );
+        };
         let _ = writeln!(
             md,
             "| {} | {:+.1} % | {:+.1} % | {:+.1} % | {:+.1} % | {} |",
-            row.0,
-            row.1,
-            row.2,
-            row.3,
-            row.4,
+            row.map,
+            row.vs_opportunistic,
+            row.vs_opportunistic_worst,
+            row.vs_rendezvous,
+            row.vs_rendezvous_worst,
             paper.map_or("—".to_string(), |p| format!("{p:+.1} %"))
         );
         rows.push(row);
@@ -503,18 +513,27 @@ fn results_markdown(
     let _ = writeln!(md, "## Side by side with the paper (SPEC §10)\n");
     let _ = writeln!(md, "| the paper reports | here |");
     let _ = writeln!(md, "|---|---|");
-    let best = rows.iter().flat_map(|r| [r.1, r.3]).fold(f64::NEG_INFINITY, f64::max);
+    let best = rows
+        .iter()
+        .flat_map(|r| [r.vs_opportunistic, r.vs_rendezvous])
+        .fold(f64::NEG_INFINITY, f64::max);
     let _ = writeln!(
         md,
         "| exploration time reduced by up to 23 % against the baselines | best MACE improvement over a baseline: {best:+.1} % (mean) |"
     );
     for r in &rows {
-        if let Some(p) = r.5 {
-            let _ =
-                writeln!(md, "| {}: MACE {p:+.1} % vs Opportunistic (mean) | {:+.1} % |", r.0, r.1);
+        if let Some(p) = r.paper {
+            let _ = writeln!(
+                md,
+                "| {}: MACE {p:+.1} % vs Opportunistic (mean) | {:+.1} % |",
+                r.map, r.vs_opportunistic
+            );
         }
     }
-    let widen = rows.iter().map(|r| r.2 - r.1).fold(f64::NEG_INFINITY, f64::max);
+    let widen = rows
+        .iter()
+        .map(|r| r.vs_opportunistic_worst - r.vs_opportunistic)
+        .fold(f64::NEG_INFINITY, f64::max);
     let _ = writeln!(
         md,
         "| on the worst 25 % the gap to Opportunistic widens by up to 13.6 points | largest widening: {widen:+.1} points |"
@@ -587,24 +606,25 @@ fn results_markdown(
         // Each window has two robots that may go for it.
         let attempted = 100.0 * mc.attended / (2.0 * mc.scheduled).max(1.0);
         let succeeded = 100.0 * mc.successful / mc.scheduled.max(1.0);
-        let verdict = if r.1.abs() < 2.0 {
+        let (mean, worst) = (r.vs_opportunistic, r.vs_opportunistic_worst);
+        let verdict = if mean.abs() < 2.0 {
             format!(
                 "is within {:.1} % of Opportunistic on the mean (a tie at this sample size)",
-                r.1.abs()
+                mean.abs()
             )
-        } else if r.1 > 0.0 {
-            format!("beats Opportunistic by {:.1} % on the mean", r.1)
+        } else if mean > 0.0 {
+            format!("beats Opportunistic by {mean:.1} % on the mean")
         } else {
-            format!("loses to Opportunistic by {:.1} % on the mean", -r.1)
+            format!("loses to Opportunistic by {:.1} % on the mean", -mean)
         };
-        let tail = if r.2 - r.1 > 2.0 {
+        let tail = if worst - mean > 2.0 {
             format!(
-                " On the worst 25 % of starts it does {:.1} points better than on the mean ({:+.1} %): the windows keep the slowest trials from the long redundant tails Opportunistic suffers.",
-                r.2 - r.1,
-                r.2
+                " On the worst 25 % of starts it does {:.1} points better than on the mean ({worst:+.1} %): the \
+                 windows keep the slowest trials from the long redundant tails Opportunistic suffers.",
+                worst - mean
             )
         } else {
-            format!(" On the worst 25 % of starts the difference is {:+.1} %.", r.2)
+            format!(" On the worst 25 % of starts the difference is {worst:+.1} %.")
         };
         let _ = writeln!(
             md,
@@ -615,14 +635,14 @@ fn results_markdown(
             mc.successful, mc.scheduled, mc.forced,
         );
     }
-    let names = |pick: &dyn Fn(&(String, f64, f64, f64, f64, Option<f64>)) -> bool| -> String {
-        let v: Vec<&str> = rows.iter().filter(|r| pick(r)).map(|r| r.0.as_str()).collect();
+    let names = |pick: &dyn Fn(&Improvement) -> bool| -> String {
+        let v: Vec<&str> = rows.iter().filter(|r| pick(r)).map(|r| r.map.as_str()).collect();
         if v.is_empty() { "none".to_string() } else { v.join(", ") }
     };
-    let losses = names(&|r| r.1 <= -2.0);
-    let gains = names(&|r| r.1 >= 2.0);
-    let ties = names(&|r| r.1.abs() < 2.0);
-    let tails = names(&|r| r.2 - r.1 > 2.0);
+    let losses = names(&|r| r.vs_opportunistic <= -2.0);
+    let gains = names(&|r| r.vs_opportunistic >= 2.0);
+    let ties = names(&|r| r.vs_opportunistic.abs() < 2.0);
+    let tails = names(&|r| r.vs_opportunistic_worst - r.vs_opportunistic > 2.0);
     let rendezvous_wins: Vec<&str> = stats
         .iter()
         .filter(|m| {
