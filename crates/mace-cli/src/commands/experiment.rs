@@ -23,7 +23,6 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 /// The maps of the paper's Fig. 2, in report order.
 pub const MAPS: [&str; 4] = ["maze", "tunnels", "tunnels_modified", "urban"];
@@ -67,7 +66,6 @@ pub struct Args {
 /// Bad input for an occupied or incomplete `--out`; internal failure when a file cannot be
 /// written.
 pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
-    let started = Instant::now();
     if !args.report_only {
         let run_args = run::Args {
             map: if args.resume {
@@ -87,7 +85,6 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         };
         run::run(&run_args, out)?;
     }
-    let run_s = started.elapsed().as_secs_f64();
     let manifest = Manifest::read(&args.out)?;
     let names: Vec<String> = manifest.maps.iter().map(|m| m.name.clone()).collect();
     if names != MAPS || manifest.strategies != Strategy::ALL || manifest.shard.is_some() {
@@ -125,7 +122,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         }
     }
     let analyses = analyse_maps(&manifest, &fig_dir)?;
-    let text = results_markdown(&manifest, &stats, &records, &analyses, run_s);
+    let text = results_markdown(&manifest, &stats, &records, &analyses);
     let path = args.docs.join("results.md");
     std::fs::write(&path, text).bad_input(|| format!("{}: cannot write", path.display()))?;
     writeln!(out, "wrote {} and its figures in {}", path.display(), fig_dir.display())?;
@@ -322,7 +319,6 @@ fn results_markdown(
     stats: &[MapStats],
     records: &[&TrialRecord],
     conn: &[Connectivity],
-    run_s: f64,
 ) -> String {
     let mut md = String::new();
     let seeds = format!("{}–{}", manifest.seed_base, manifest.seed_base + manifest.seeds - 1);
