@@ -348,9 +348,12 @@ fn results_markdown(
             "did **not** finish — see the table"
         },
     );
+    let trial_s: f64 = records.iter().map(|r| r.row.wall_s).sum();
     let _ = writeln!(
         md,
-        "The run took {run_s:.0} s of wall time (0 when the report was rebuilt with `--report-only`).\n"
+        "The trials took {trial_s:.0} s of wall time added up over trials (`wall_s` in `summary.csv`); \
+         `mace run` spreads them over every core. Timings of the whole experiment are in \
+         [`performance.md`](performance.md).\n"
     );
 
     // Fig. 3 table.
