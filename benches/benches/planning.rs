@@ -8,7 +8,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mace_core::comm::CommModel;
-use mace_core::corridor::{CorridorScratch, solve_comm_points};
+use mace_core::corridor::{CommNeighbourMemo, CorridorScratch, solve_comm_points};
 use mace_core::frontier::{FrontierParams, FrontierScratch, FrontierTracker, extract_frontiers};
 use mace_core::grid::{BeliefGrid, Cell, Truth};
 use mace_core::mapgen::generate_shipped;
@@ -40,14 +40,39 @@ fn planning(c: &mut Criterion) {
     let a = graph.nearest_vertex([0.0, 0.0]).expect("vertices");
     let z = graph.nearest_vertex([500.0, 350.0]).expect("vertices");
     let mut scratch = CorridorScratch::default();
-    assert!(solve_comm_points(&graph, &model, &blocked, a, z, &mut scratch).is_some());
+    let mut memo = CommNeighbourMemo::for_graph(&graph);
+    assert!(solve_comm_points(&graph, &model, &blocked, a, z, &mut scratch, &mut memo).is_some());
+    // Cold: every solve starts with an empty neighbourhood memo, as the first pair of an
+    // encounter does.
     group.bench_function("comm_points_far_apart", |b| {
-        b.iter(|| black_box(solve_comm_points(&graph, &model, &blocked, a, z, &mut scratch)))
+        b.iter(|| {
+            memo.reset(&graph);
+            black_box(solve_comm_points(&graph, &model, &blocked, a, z, &mut scratch, &mut memo))
+        })
+    });
+    // Warm: the memo already holds the neighbourhoods, as for the later pairs of an
+    // encounter whose wavefronts cross the same vertices.
+    memo.reset(&graph);
+    solve_comm_points(&graph, &model, &blocked, a, z, &mut scratch, &mut memo);
+    group.bench_function("comm_points_far_apart_warm_memo", |b| {
+        b.iter(|| {
+            black_box(solve_comm_points(&graph, &model, &blocked, z, a, &mut scratch, &mut memo))
+        })
     });
     let mid = graph.nearest_vertex([250.0, 175.0]).expect("vertices");
     group.bench_function("comm_points_near", |b| {
         b.iter(|| {
-            black_box(solve_comm_points(&graph, &model, &blocked, mid, (mid + 1) % n, &mut scratch))
+            memo.reset(&graph);
+            let next = (mid + 1) % n;
+            black_box(solve_comm_points(
+                &graph,
+                &model,
+                &blocked,
+                mid,
+                next,
+                &mut scratch,
+                &mut memo,
+            ))
         })
     });
     group.finish();

@@ -86,6 +86,62 @@ pub struct CorridorScratch {
     neighbours: Vec<u32>,
 }
 
+/// `G_comm` neighbourhoods of one graph, each computed at most once and shared by every
+/// [`solve_comm_points`] call on that graph: an encounter of `k` robots solves `k(k-1)/2`
+/// pairs, and their wavefronts query largely the same vertices, so without it the
+/// visible-set queries grow with the square of the subteam size.
+///
+/// A memo belongs to one graph, communication model and `blocked` predicate; make a new
+/// one (or [`Self::reset`] it) when any of them changes. Answers equal
+/// [`PlanningGraph::comm_neighbors`] exactly, so results do not depend on its use.
+#[derive(Debug, Clone, Default)]
+pub struct CommNeighbourMemo {
+    /// Per vertex `(start, len)` in `flat`; `start == u32::MAX`: not computed yet.
+    span: Vec<(u32, u32)>,
+    flat: Vec<u32>,
+}
+
+impl CommNeighbourMemo {
+    /// An empty memo for `graph`.
+    pub fn for_graph(graph: &PlanningGraph) -> Self {
+        let mut memo = Self::default();
+        memo.reset(graph);
+        memo
+    }
+
+    /// Forgets every neighbourhood and sizes the memo for `graph`, keeping the buffers.
+    pub fn reset(&mut self, graph: &PlanningGraph) {
+        self.span.clear();
+        self.span.resize(graph.vertex_count(), (u32::MAX, 0));
+        self.flat.clear();
+    }
+
+    /// Vertex `v`'s `G_comm` neighbours, ascending.
+    ///
+    /// # Complexity
+    /// One [`PlanningGraph::comm_neighbors`] query the first time, `O(1)` after.
+    fn get(
+        &mut self,
+        graph: &PlanningGraph,
+        v: u32,
+        model: &CommModel,
+        blocked: &impl Fn(Cell) -> bool,
+        scratch: &mut GraphScratch,
+        tmp: &mut Vec<u32>,
+    ) -> &[u32] {
+        debug_assert_eq!(self.span.len(), graph.vertex_count(), "memo of another graph");
+        let (start, len) = self.span[v as usize];
+        if start != u32::MAX {
+            return &self.flat[start as usize..(start + len) as usize];
+        }
+        graph.comm_neighbors(v, model, blocked, scratch, tmp);
+        let start = self.flat.len();
+        self.flat.extend_from_slice(tmp);
+        self.span[v as usize] = (start as u32, tmp.len() as u32);
+        &self.flat[start..]
+    }
+}
+
 /// Solves Eq. 5 exactly: among all `G_comm` edges `{u, w}` (either orientation), the pair
 /// `(v_i, v_j)` minimising `max(d_i(v_i), d_j(v_j))`, where `d_i`, `d_j` are `G_move` distances
 /// from the snapped centroids `c_i`, `c_j`. Ties break by `(v_i, v_j)` ascending. `None` when no
@@ -100,7 +156,7 @@ pub struct CorridorScratch {
 ///
 /// # Complexity
 /// Two `G_move` Dijkstra passes, a sort of `V` keys, and one `G_comm` neighbourhood query
-/// per vertex with `min(d_i, d_j)` below the optimum.
+/// per vertex with `min(d_i, d_j)` below the optimum that `memo` does not hold yet.
 pub fn solve_comm_points(
     graph: &PlanningGraph,
     model: &CommModel,
@@ -108,6 +164,7 @@ pub fn solve_comm_points(
     c_i: u32,
     c_j: u32,
     scratch: &mut CorridorScratch,
+    memo: &mut CommNeighbourMemo,
 ) -> Option<CommPoints> {
     let CorridorScratch { graph: gs, dist_i, dist_j, order, neighbours } = scratch;
     graph.move_distances(c_i, dist_i, gs);
@@ -130,8 +187,7 @@ pub fn solve_comm_points(
             break;
         }
         // `v` joins set `side`; a pair completes with any neighbour already in the other set.
-        graph.comm_neighbors(v, model, blocked, gs, neighbours);
-        for &u in neighbours.iter() {
+        for &u in memo.get(graph, v, model, blocked, gs, neighbours) {
             let (vi, vj) = if side == 0 { (v, u) } else { (u, v) };
             let (di, dj) = (dist_i[vi as usize], dist_j[vj as usize]);
             let cost = di.max(dj);
@@ -292,8 +348,17 @@ mod tests {
             let (ci, cj) = (a % n, b % n);
             let edges = g.comm_edges(&model, &blocked);
             let want = solve_comm_points_brute_force(&g, &edges, ci, cj);
-            let got = solve_comm_points(&g, &model, &blocked, ci, cj, &mut CorridorScratch::default());
+            let mut scratch = CorridorScratch::default();
+            let mut memo = CommNeighbourMemo::for_graph(&g);
+            let got = solve_comm_points(&g, &model, &blocked, ci, cj, &mut scratch, &mut memo);
             prop_assert_eq!(got, want);
+            // A memo filled by other solves on the same graph gives the same answers.
+            for (x, y) in [(cj, ci), ((ci + 1) % n, cj), (ci, ci)] {
+                let want = solve_comm_points_brute_force(&g, &edges, x, y);
+                let fresh = &mut CommNeighbourMemo::for_graph(&g);
+                prop_assert_eq!(solve_comm_points(&g, &model, &blocked, x, y, &mut scratch, fresh), want);
+                prop_assert_eq!(solve_comm_points(&g, &model, &blocked, x, y, &mut scratch, &mut memo), want);
+            }
             if let Some(p) = got {
                 let cells = corridor_cells(g.cell(p.v_i), g.cell(p.v_j), &model, 1.0, &blocked, 12);
                 prop_assert!(cells.contains(&g.cell(p.v_i)) && cells.contains(&g.cell(p.v_j)));

@@ -10,7 +10,7 @@
 
 use crate::params::Params;
 use crate::robot::{Robot, Target, TargetKind};
-use crate::workspace::Workspace;
+use crate::workspace::{FieldKey, Workspace};
 use mace_core::auction::auction_regions;
 use mace_core::frontier::{FrontierParams, extract_frontiers};
 use mace_core::grid::Belief;
@@ -57,10 +57,25 @@ pub(crate) fn compute_gains(robot: &mut Robot, ws: &mut Workspace) {
     }
 }
 
-/// The robot's distance field over its believed-free cells, from its position.
+/// The robot's distance field over its believed-free cells, from its position, into
+/// `ws.robot_field`. Planning paths ask for it several times in one step, and the region
+/// auction computes it ahead for every subteam member: a field computed for the same robot,
+/// cell and belief is reused instead of searched again (it would be identical).
 pub(crate) fn compute_robot_field(robot: &Robot, ws: &mut Workspace) {
-    let belief = &robot.belief;
-    ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[robot.pos], None);
+    let key = FieldKey::of(robot);
+    if ws.robot_field_key == Some(key) {
+        return;
+    }
+    if let Some((prepared, field)) = ws.prepared_fields.get_mut(robot.id)
+        && *prepared == Some(key)
+    {
+        std::mem::swap(&mut ws.robot_field, field);
+        *prepared = None;
+    } else {
+        let belief = &robot.belief;
+        ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[robot.pos], None);
+    }
+    ws.robot_field_key = Some(key);
 }
 
 /// Everything a target decision needs, into `ws`: frontiers, gains, the robot's field, the

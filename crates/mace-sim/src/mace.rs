@@ -24,7 +24,9 @@ use crate::observer::Event;
 use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::trial::Trial;
 use crate::workspace::Workspace;
-use mace_core::corridor::{WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points};
+use mace_core::corridor::{
+    CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points,
+};
 use mace_core::grid::{Belief, Cell};
 use mace_core::orienteering::{RouteKind, SolveOptions, VopInstance};
 use mace_core::planning_graph::PlanningGraph;
@@ -129,6 +131,8 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
     let centroids = cluster_across_team(&regions, &anchors, &fallback);
     let graph = PlanningGraph::build(&geom, free, trial.p.spacing_cells);
     let labels = graph.component_labels();
+    // One memo for all pairs: their wavefronts cross largely the same vertices.
+    let mut memo = CommNeighbourMemo::for_graph(&graph);
     let mut results = Vec::new();
     for (ia, &a) in group.iter().enumerate() {
         for &b in &group[ia + 1..] {
@@ -141,10 +145,16 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
             let snap =
                 |c: [f64; 2]| graph.nearest_vertex_where(c, |v| Some(labels[v as usize]) == home);
             let points = match (snap(centroids[a]), snap(centroids[b])) {
-                (Some(va), Some(vb)) => {
-                    solve_comm_points(&graph, &cfg.comm, &blocked, va, vb, &mut trial.ws.corridor)
-                        .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j)))
-                }
+                (Some(va), Some(vb)) => solve_comm_points(
+                    &graph,
+                    &cfg.comm,
+                    &blocked,
+                    va,
+                    vb,
+                    &mut trial.ws.corridor,
+                    &mut memo,
+                )
+                .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
                 _ => None,
             };
             let corridor = match points {

@@ -15,8 +15,10 @@ use crate::observer::Event;
 use crate::robot::TargetKind;
 use crate::strategy::Strategy;
 use crate::trial::Trial;
+use crate::workspace::FieldKey;
 use crate::{mace, rendezvous};
 use mace_core::auction::auction_regions;
+use mace_core::distance_field::DistanceField;
 use mace_core::grid::{Belief, Cell};
 use mace_core::plans::Plan;
 use mace_core::regions::merge_frontier_regions;
@@ -72,13 +74,26 @@ pub(crate) fn update_regions(trial: &mut Trial<'_>, group: &[usize]) {
     );
     // Each member's distances to the regions on the fused map (identical beliefs after a
     // multi-hop exchange; the leader's otherwise).
+    // A member whose belief equals the leader's (every member, after a multi-hop
+    // exchange) gets this field again when it replans below: keep it for that.
     let n_regions = ws.regions.len();
     let mut dist: Vec<f64> = Vec::with_capacity(group.len() * n_regions);
     {
         let belief = &trial.robots[leader].belief;
         for &k in group {
             ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[trial.robots[k].pos], None);
+            ws.robot_field_key = None;
             dist.extend(ws.regions.iter().map(|q| ws.robot_field.cells_at(q.point)));
+            let member = &trial.robots[k];
+            if member.belief.cells() == belief.cells() {
+                if ws.prepared_fields.len() <= k {
+                    let geom = *belief.geometry();
+                    ws.prepared_fields.resize_with(k + 1, || (None, DistanceField::new(&geom)));
+                }
+                let slot = &mut ws.prepared_fields[k];
+                std::mem::swap(&mut ws.robot_field, &mut slot.1);
+                slot.0 = Some(FieldKey::of(member));
+            }
         }
     }
     let rows: Vec<&[f64]> = dist.chunks(n_regions.max(1)).take(group.len()).collect();

@@ -43,6 +43,7 @@ pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
     // cell reachable from the team (ties: lowest index).
     let lpos = trial.robots[leader].pos;
     ws.robot_field.compute(free, &[lpos], None);
+    ws.robot_field_key = None;
     let point = if ws.frontiers.is_empty() {
         lpos
     } else {

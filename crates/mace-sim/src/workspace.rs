@@ -11,6 +11,26 @@ use mace_core::paths::PathScratch;
 use mace_core::regions::Region;
 use mace_core::visibility::FovScratch;
 
+/// A robot's state as far as its distance field depends on it: the field over its believed
+/// free cells from its cell. The belief changes only by appending to the robot's journal, so
+/// the journal length stands for the belief.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FieldKey {
+    /// The robot.
+    pub robot: usize,
+    /// Its cell.
+    pub pos: Cell,
+    /// Its journal length.
+    pub journal_len: usize,
+}
+
+impl FieldKey {
+    /// The key of `robot`'s current state.
+    pub fn of(robot: &crate::robot::Robot) -> Self {
+        Self { robot: robot.id, pos: robot.pos, journal_len: robot.journal.len() }
+    }
+}
+
 /// Reusable buffers for one trial.
 #[derive(Debug)]
 pub struct Workspace {
@@ -18,6 +38,14 @@ pub struct Workspace {
     pub fov: FovScratch,
     /// Distance field from the planning robot.
     pub robot_field: DistanceField,
+    /// The robot state `robot_field` was computed for, when it was computed by
+    /// [`crate::explore::compute_robot_field`]; anyone else writing `robot_field` sets it to
+    /// `None`.
+    pub robot_field_key: Option<FieldKey>,
+    /// Fields computed for a robot ahead of its planning (the region auction computes every
+    /// member's field on the fused map), index = robot; taken by
+    /// [`crate::explore::compute_robot_field`] while the key still matches the robot.
+    pub prepared_fields: Vec<(Option<FieldKey>, DistanceField)>,
     /// Distance field from a region point, meeting point or corridor.
     pub aux_field: DistanceField,
     /// Distance fields from the orienteering sinks.
@@ -60,6 +88,8 @@ impl Workspace {
         Self {
             fov: FovScratch::new(),
             robot_field: DistanceField::new(geom),
+            robot_field_key: None,
+            prepared_fields: Vec::new(),
             aux_field: DistanceField::new(geom),
             sink_fields: (0..max_sinks).map(|_| DistanceField::new(geom)).collect(),
             astar: PathScratch::new(geom),
