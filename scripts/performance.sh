@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Measures the performance targets of docs/performance.md on this machine, each against its
 # baseline in the same run, and prints one line per target. Release build; takes about
-# 15 minutes on 2 cores. Usage: bash scripts/performance.sh [OUT_DIR]
+# 20 minutes on 2 cores. Usage: bash scripts/performance.sh [OUT_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/performance}
