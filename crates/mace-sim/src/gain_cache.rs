@@ -58,7 +58,8 @@ impl GainCache {
     /// The gain at `pos` for `belief`, whose journal has length `stamp`.
     ///
     /// # Complexity
-    /// `O((range / 16)²)` tile checks on a hit; one gain ray cast on a miss.
+    /// `O((range / 16)²)` tile checks on a hit (only tiles reaching into the range disc
+    /// count); one gain ray cast on a miss.
     pub fn gain(
         &mut self,
         belief: &BeliefGrid,
@@ -89,8 +90,20 @@ impl GainCache {
         let ty0 = ((i64::from(pos.y) - r).max(0) / t) as u32;
         let tx1 = (((i64::from(pos.x) + r) / t) as u32).min(self.tiles_w - 1);
         let ty1 = (((i64::from(pos.y) + r) / t) as u32).min(self.tiles_h - 1);
-        (ty0..=ty1)
-            .any(|ty| (tx0..=tx1).any(|tx| self.tile_stamp[(ty * self.tiles_w + tx) as usize] > at))
+        // Only tiles with a cell in range can change the gain: the ray cast visits offsets
+        // with dx² + dy² ≤ range², and a tile whose nearest cell is farther holds none. The
+        // square of tiles around the disc is about twice its area, so this halves the
+        // changes that needlessly invalidate an entry.
+        let r2 = self.range_cells * self.range_cells;
+        let gap = |p: i64, lo: i64| (lo - p).max(p - (lo + t - 1)).max(0);
+        (ty0..=ty1).any(|ty| {
+            let dy = gap(i64::from(pos.y), i64::from(ty) * t);
+            (tx0..=tx1).any(|tx| {
+                let dx = gap(i64::from(pos.x), i64::from(tx) * t);
+                ((dx * dx + dy * dy) as f64) <= r2
+                    && self.tile_stamp[(ty * self.tiles_w + tx) as usize] > at
+            })
+        })
     }
 }
 
@@ -123,5 +136,48 @@ mod tests {
         assert_eq!(g3, f64::from(information_gain(&b, p, 10.0, &mut fov)));
         assert!(g3 < g1);
         assert_eq!(cache.computed, 2);
+        // A change in a tile that overlaps the square around the range but not its disc
+        // keeps the entry: tile (1, 1) spans cells 16..=31, at least 6 cells off in both
+        // axes from (10, 10), and 6² + 6² > 8².
+        let mut cache = GainCache::new(&geom, 8.0);
+        let g = cache.gain(&b, p, 3, &mut fov);
+        let corner = geom.idx(Cell::new(16, 16));
+        b.set(corner, Belief::Occupied);
+        cache.touch(corner, 4);
+        assert_eq!(cache.gain(&b, p, 4, &mut fov), g);
+        assert_eq!(cache.hits, 1);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+        /// Whatever cells become known, in whatever order, a cached gain equals a fresh ray
+        /// cast.
+        #[test]
+        fn cached_gains_equal_fresh_ray_casts(
+            changes in proptest::collection::vec((0u32..48, 0u32..40, proptest::bool::ANY), 1..120),
+            queries in proptest::collection::vec((0u32..48, 0u32..40), 1..8),
+            range in 2.0f64..14.0,
+        ) {
+            let geom = GridGeometry::new(48, 40, 1.0, [0.0, 0.0]).unwrap();
+            let mut b = BeliefGrid::unknown(geom);
+            let mut cache = GainCache::new(&geom, range);
+            let mut fov = FovScratch::new();
+            let mut stamp = 0u32;
+            for (k, &(x, y, occupied)) in changes.iter().enumerate() {
+                let i = geom.idx(Cell::new(x as i32, y as i32));
+                if b.at(i) == Belief::Unknown {
+                    b.set(i, if occupied { Belief::Occupied } else { Belief::Free });
+                    stamp += 1;
+                    cache.touch(i, stamp);
+                }
+                if k % 5 == 0 {
+                    for &(qx, qy) in &queries {
+                        let q = Cell::new(qx as i32, qy as i32);
+                        let want = f64::from(information_gain(&b, q, range, &mut fov));
+                        proptest::prop_assert_eq!(cache.gain(&b, q, stamp, &mut fov), want);
+                    }
+                }
+            }
+        }
     }
 }
