@@ -83,6 +83,24 @@ impl GainCache {
         f64::from(g)
     }
 
+    /// Records `gain` as the gain at `pos` for `belief`, whose journal has length `stamp`:
+    /// for a gain computed on an identical belief (a teammate's, right after a full
+    /// exchange), so that it is not ray-cast again. Debug builds check it against a fresh
+    /// ray cast.
+    pub fn insert(&mut self, belief: &BeliefGrid, pos: Cell, gain: f64, stamp: u32) {
+        let g = gain as u32;
+        debug_assert_eq!(f64::from(g), gain, "gains are whole cell counts");
+        debug_assert_eq!(
+            g,
+            information_gain(belief, pos, self.range_cells, &mut FovScratch::new()),
+            "a gain handed over must be this belief's"
+        );
+        if self.entries.len() >= MAX_ENTRIES {
+            self.entries.clear();
+        }
+        self.entries.insert(belief.geometry().idx(pos) as u32, (g, stamp));
+    }
+
     fn changed_since(&self, pos: Cell, at: u32) -> bool {
         let r = self.range_cells.ceil() as i64;
         let t = i64::from(TILE);

@@ -72,27 +72,40 @@ pub(crate) fn update_regions(trial: &mut Trial<'_>, group: &[usize]) {
         &mut ws.regions,
         &mut ws.region_of,
     );
-    // Each member's distances to the regions on the fused map (identical beliefs after a
-    // multi-hop exchange; the leader's otherwise).
-    // A member whose belief equals the leader's (every member, after a multi-hop
-    // exchange) gets this field again when it replans below: keep it for that.
+    // Members whose belief equals the leader's: every member, after a multi-hop exchange.
+    let same: Vec<bool> = group
+        .iter()
+        .map(|&k| trial.robots[k].belief.cells() == trial.robots[leader].belief.cells())
+        .collect();
+    // Such a member replans right after this on the same belief: hand it the gains just
+    // computed, so it does not ray-cast them again (they are exact for its belief too).
+    for (slot, &k) in group.iter().enumerate().skip(1) {
+        if same[slot] {
+            let r = &mut trial.robots[k];
+            let stamp = r.journal.len() as u32;
+            for (f, &g) in ws.frontiers.iter().zip(&ws.gains) {
+                r.gains.insert(&r.belief, f.rep, g, stamp);
+            }
+        }
+    }
+    // Each member's distances to the regions on the fused map (the leader's belief). A
+    // member with the leader's belief gets this field again when it replans: keep it.
     let n_regions = ws.regions.len();
     let mut dist: Vec<f64> = Vec::with_capacity(group.len() * n_regions);
     {
         let belief = &trial.robots[leader].belief;
-        for &k in group {
+        for (slot, &k) in group.iter().enumerate() {
             ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[trial.robots[k].pos], None);
             ws.robot_field_key = None;
             dist.extend(ws.regions.iter().map(|q| ws.robot_field.cells_at(q.point)));
-            let member = &trial.robots[k];
-            if member.belief.cells() == belief.cells() {
+            if same[slot] {
                 if ws.prepared_fields.len() <= k {
                     let geom = *belief.geometry();
                     ws.prepared_fields.resize_with(k + 1, || (None, DistanceField::new(&geom)));
                 }
-                let slot = &mut ws.prepared_fields[k];
-                std::mem::swap(&mut ws.robot_field, &mut slot.1);
-                slot.0 = Some(FieldKey::of(member));
+                let prepared = &mut ws.prepared_fields[k];
+                std::mem::swap(&mut ws.robot_field, &mut prepared.1);
+                prepared.0 = Some(FieldKey::of(&trial.robots[k]));
             }
         }
     }
