@@ -127,9 +127,14 @@ pub fn print_tables(out: &mut dyn Write, stats: &[MapStats]) -> anyhow::Result<(
         let rows: Vec<(String, FinishStats)> =
             m.strategies.iter().map(|(s, f)| (label(*s).to_string(), *f)).collect();
         let baseline = m.baseline().map(|_| label(Strategy::Opportunistic));
+        let sign = if baseline.is_some() {
+            "; \"vs\": change in finish steps, negative = faster"
+        } else {
+            ""
+        };
         writeln!(
             out,
-            "{} (finish step, {} trials):",
+            "{} (finish step, {} trials{sign}):",
             m.map,
             rows.iter().map(|(_, f)| f.n).sum::<usize>()
         )?;
