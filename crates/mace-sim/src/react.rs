@@ -75,7 +75,9 @@ pub(crate) fn update_regions(trial: &mut Trial<'_>, group: &[usize]) {
     // Members whose belief equals the leader's: every member, after a multi-hop exchange.
     let same: Vec<bool> = group
         .iter()
-        .map(|&k| trial.robots[k].belief.cells() == trial.robots[leader].belief.cells())
+        .map(|&k| {
+            k == leader || trial.robots[k].belief.cells() == trial.robots[leader].belief.cells()
+        })
         .collect();
     // Such a member replans right after this on the same belief: hand it the gains just
     // computed, so it does not ray-cast them again (they are exact for its belief too).
@@ -95,8 +97,7 @@ pub(crate) fn update_regions(trial: &mut Trial<'_>, group: &[usize]) {
     {
         let belief = &trial.robots[leader].belief;
         for (slot, &k) in group.iter().enumerate() {
-            ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[trial.robots[k].pos], None);
-            ws.robot_field_key = None;
+            ws.unkeyed_robot_field(|i| belief.at(i) == Belief::Free, trial.robots[k].pos);
             dist.extend(ws.regions.iter().map(|q| ws.robot_field.cells_at(q.point)));
             if same[slot] {
                 if ws.prepared_fields.len() <= k {

@@ -42,8 +42,7 @@ pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
     // Centre of mass of the frontier representatives, snapped to the nearest known-free
     // cell reachable from the team (ties: lowest index).
     let lpos = trial.robots[leader].pos;
-    ws.robot_field.compute(free, &[lpos], None);
-    ws.robot_field_key = None;
+    ws.unkeyed_robot_field(free, lpos);
     let point = if ws.frontiers.is_empty() {
         lpos
     } else {

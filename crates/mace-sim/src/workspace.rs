@@ -39,8 +39,8 @@ pub struct Workspace {
     /// Distance field from the planning robot.
     pub robot_field: DistanceField,
     /// The robot state `robot_field` was computed for, when it was computed by
-    /// [`crate::explore::compute_robot_field`]; anyone else writing `robot_field` sets it to
-    /// `None`.
+    /// [`crate::explore::compute_robot_field`]; other computations go through
+    /// [`Self::unkeyed_robot_field`], which clears it.
     pub robot_field_key: Option<FieldKey>,
     /// Fields computed for a robot ahead of its planning (the region auction computes every
     /// member's field on the fused map), index = robot; taken by
@@ -108,5 +108,13 @@ impl Workspace {
             corridor: CorridorScratch::default(),
             vop: VopWorkspace::default(),
         }
+    }
+
+    /// Computes `robot_field` from `source` over cells where `passable` holds, for a use
+    /// other than one robot's own planning (a teammate's position on the leader's belief, a
+    /// meeting point): the field is not that robot state's, so its key is cleared.
+    pub fn unkeyed_robot_field(&mut self, passable: impl Fn(usize) -> bool, source: Cell) {
+        self.robot_field.compute(passable, &[source], None);
+        self.robot_field_key = None;
     }
 }
