@@ -12,6 +12,7 @@ mod plots;
 mod render;
 mod shipped;
 mod stats;
+mod windows_report;
 
 use clap::Parser;
 use std::io::Write;

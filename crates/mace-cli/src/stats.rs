@@ -1,15 +1,24 @@
 //! Summary statistics of a batch of trials: finish-step statistics per strategy (mean, min,
-//! max, std, mean of the worst 25%), percentage change against a baseline strategy, the
-//! per-step mean ± std coverage band behind the coverage-over-time plots, and a plain-text
-//! table for the terminal. Pure arithmetic on plain numbers; it knows nothing of trials,
-//! files or plotting.
+//! max, std, mean of the worst 25%), the paired comparison of two strategies
+//! ([`paired`]: per-seed differences, 95 % intervals, verdicts), the per-step mean ± std
+//! coverage band behind the coverage-over-time plots, and plain-text tables for the
+//! terminal. Pure arithmetic on plain numbers; it knows nothing of trials, files or
+//! plotting.
 //!
 //! Conventions, chosen once for every number `mace` prints or plots:
 //! - **std is the population standard deviation** (divide by `n`, numpy's default `ddof=0`),
-//!   so a single trial has std 0 rather than an undefined value.
+//!   so a single trial has std 0 rather than an undefined value. (The paired t interval of
+//!   [`paired`] uses the sample standard deviation of the differences, as it must.)
 //! - **"worst 25%"** is the mean of the largest `⌈n/4⌉` finish steps: at least one trial,
 //!   and for `n` not divisible by 4 it rounds up (n = 5 → 2 trials, n = 20 → 5).
+//! - **Changes** are "change in finish time; negative = faster": A − B over B
+//!   ([`paired::SIGN_CONVENTION`]).
+//! - **Display rounding** is the same in every table and figure: whole steps
+//!   ([`fmt_steps`]) and percent with one decimal ([`fmt_pct`]); the CSVs keep full
+//!   precision.
 //! - Sorting uses `f64::total_cmp`, so results never depend on input order.
+
+pub mod paired;
 
 use std::fmt::Write as _;
 
@@ -93,11 +102,19 @@ pub fn worst25_count(n: usize) -> usize {
     n.div_ceil(4)
 }
 
-/// Change of `value` against `baseline` in percent: `100 · (value − baseline) / baseline`.
-/// Negative means fewer steps than the baseline, i.e. faster. A zero baseline gives an
-/// infinite or NaN result, which [`format_finish_table`] prints as `-`.
-pub fn change_pct(value: f64, baseline: f64) -> f64 {
-    100.0 * (value - baseline) / baseline
+/// The median of `values` (the mean of the two middle values for an even count); `None`
+/// when empty.
+///
+/// # Complexity
+/// `O(n log n)` for the sort.
+pub fn median(values: &[f64]) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 })
 }
 
 /// Mean and population std of `values` (two passes, so the variance is never negative).
@@ -118,7 +135,8 @@ fn mean_std(values: &[f64]) -> (f64, f64) {
 /// finished exploring still knows what it knew, and averaging only the trials still running
 /// would make the curves drop when a fast trial ends. This is what the paper's curves show
 /// (they rise to the target and stay there). Steps before a trial's first sample leave that
-/// trial out of the mean (in practice every trial starts at step 1, so this does not arise).
+/// trial out of the mean (every trial's series starts at step 0 where `progress.csv` has a step-0 row, else at its
+/// first sample).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct CoverageBand {
     /// The steps, increasing: every step that occurs in any trial's series.
@@ -192,11 +210,6 @@ impl CoverageBand {
         band
     }
 
-    /// Number of steps in the band.
-    pub fn len(&self) -> usize {
-        self.steps.len()
-    }
-
     /// Whether the band has no steps.
     pub fn is_empty(&self) -> bool {
         self.steps.is_empty()
@@ -204,58 +217,85 @@ impl CoverageBand {
 }
 
 /// Formats one row per strategy with aligned columns: finished / trials, mean, min, max, std
-/// and worst-25% mean of the finish steps, and — when `baseline` names one of the rows
-/// (case-insensitively) — the change of the mean and of the worst-25% mean against that row
-/// in percent (negative = faster). Ends with a newline.
+/// and worst-25% mean of the finish steps, in whole steps. Ends with a newline.
 ///
 /// ```text
-/// strategy       finished    mean     min     max    std  worst 25%  mean vs opportunistic  worst 25% vs opportunistic
-/// mace              20/20  3012.4  2410.0  3890.0  401.2     3655.0                  -3.1%                       -9.8%
+/// strategy       finished  mean   min   max  std  worst 25%
+/// MACE              20/20  3012  2410  3890  401       3655
 /// ```
-pub fn format_finish_table(rows: &[(String, FinishStats)], baseline: Option<&str>) -> String {
-    let base = baseline.and_then(|b| rows.iter().find(|(name, _)| name.eq_ignore_ascii_case(b)));
-    let mut header = vec![
-        "strategy".to_string(),
-        "finished".to_string(),
-        "mean".to_string(),
-        "min".to_string(),
-        "max".to_string(),
-        "std".to_string(),
-        "worst 25%".to_string(),
-    ];
-    if let Some((name, _)) = base {
-        header.push(format!("mean vs {name}"));
-        header.push(format!("worst 25% vs {name}"));
-    }
-    let mut table = vec![header];
+pub fn format_finish_table(rows: &[(String, FinishStats)]) -> String {
+    let header = ["strategy", "finished", "mean", "min", "max", "std", "worst 25%"];
+    let mut table = vec![header.map(String::from).to_vec()];
     for (name, s) in rows {
-        let mut row = vec![
+        table.push(vec![
             name.clone(),
             format!("{}/{}", s.n_finished, s.n),
-            steps_cell(s.mean),
-            steps_cell(s.min),
-            steps_cell(s.max),
-            steps_cell(s.std),
-            steps_cell(s.worst25_mean),
-        ];
-        if let Some((_, b)) = base {
-            row.push(pct_cell(change_pct(s.mean, b.mean)));
-            row.push(pct_cell(change_pct(s.worst25_mean, b.worst25_mean)));
-        }
-        table.push(row);
+            fmt_steps(s.mean),
+            fmt_steps(s.min),
+            fmt_steps(s.max),
+            fmt_steps(s.std),
+            fmt_steps(s.worst25_mean),
+        ]);
     }
+    align(&table, &[false; 7])
+}
 
-    let columns = table[0].len();
+/// Formats the paired comparison of each strategy in `rows` against one baseline: pairs
+/// used, the change of the mean (percent, steps, 95 % interval in percent), seeds won / lost
+/// / tied, the verdict, and the change of the worst-25 % mean with its interval and verdict.
+/// Signs follow [`paired::SIGN_CONVENTION`]. Ends with a newline.
+///
+/// ```text
+/// strategy  pairs  mean change  steps  95% interval     won/lost/tied  verdict  worst 25%  95% interval     verdict
+/// MACE         20       +10.5%   +413  [+6.3%, +14.6%]  4/15/1         slower      +11.8%  [+2.0%, +20.1%]  slower
+/// ```
+pub fn format_comparison_table(rows: &[(String, paired::PairedComparison)]) -> String {
+    let header = [
+        "strategy",
+        "pairs",
+        "mean change",
+        "steps",
+        "95% interval",
+        "won/lost/tied",
+        "verdict",
+        "worst 25%",
+        "95% interval",
+        "verdict",
+    ];
+    let mut table = vec![header.map(String::from).to_vec()];
+    for (name, c) in rows {
+        table.push(vec![
+            name.clone(),
+            c.pairs.to_string(),
+            fmt_pct(c.mean.pct),
+            fmt_signed_steps(c.mean.steps),
+            fmt_pct_interval(c.mean.ci_pct),
+            format!("{}/{}/{}", c.wins, c.losses, c.ties),
+            c.mean.verdict.as_str().to_string(),
+            fmt_pct(c.worst25.pct),
+            fmt_pct_interval(c.worst25.ci_pct),
+            c.worst25.verdict.as_str().to_string(),
+        ]);
+    }
+    let text = [false, false, false, false, true, true, true, false, true, true];
+    align(&table, &text)
+}
+
+/// Aligns a table of text cells, two spaces between columns: the first column (a name) and
+/// the columns marked in `text` left-aligned, the others (numbers) right-aligned.
+fn align(table: &[Vec<String>], text: &[bool]) -> String {
+    let columns = table.first().map_or(0, Vec::len);
     let widths: Vec<usize> = (0..columns)
         .map(|c| table.iter().map(|row| row[c].chars().count()).max().unwrap_or(0))
         .collect();
     let mut out = String::new();
-    for row in &table {
+    for row in table {
         let mut line = String::new();
         for (c, cell) in row.iter().enumerate() {
-            // The strategy name is text and reads best left-aligned; numbers align right.
             let _ = if c == 0 {
                 write!(line, "{cell:<w$}", w = widths[c])
+            } else if text.get(c).copied().unwrap_or(false) {
+                write!(line, "  {cell:<w$}", w = widths[c])
             } else {
                 write!(line, "  {cell:>w$}", w = widths[c])
             };
@@ -266,12 +306,38 @@ pub fn format_finish_table(rows: &[(String, FinishStats)], baseline: Option<&str
     out
 }
 
-fn steps_cell(v: f64) -> String {
-    if v.is_finite() { format!("{v:.1}") } else { "-".to_string() }
+/// Whole steps (`4362`), or `-` for a value that is not finite. Every table and figure
+/// label shows steps this way.
+pub fn fmt_steps(v: f64) -> String {
+    if v.is_finite() { format!("{v:.0}") } else { "-".to_string() }
 }
 
-fn pct_cell(v: f64) -> String {
+/// Whole steps with a sign (`+413`, `-27`), or `-`.
+pub fn fmt_signed_steps(v: f64) -> String {
+    if v.is_finite() { format!("{v:+.0}") } else { "-".to_string() }
+}
+
+/// Percent with one decimal and a sign (`-10.5%`), or `-`.
+pub fn fmt_pct(v: f64) -> String {
     if v.is_finite() { format!("{v:+.1}%") } else { "-".to_string() }
+}
+
+/// An interval in percent (`[-15.4%, -5.5%]`), or `-` when it cannot be computed.
+pub fn fmt_pct_interval((lo, hi): (f64, f64)) -> String {
+    if lo.is_finite() && hi.is_finite() {
+        format!("[{}, {}]", fmt_pct(lo), fmt_pct(hi))
+    } else {
+        "-".to_string()
+    }
+}
+
+/// An interval in whole steps (`[-610, -214]`), or `-`.
+pub fn fmt_steps_interval((lo, hi): (f64, f64)) -> String {
+    if lo.is_finite() && hi.is_finite() {
+        format!("[{}, {}]", fmt_signed_steps(lo), fmt_signed_steps(hi))
+    } else {
+        "-".to_string()
+    }
 }
 
 #[cfg(test)]
@@ -328,10 +394,10 @@ mod tests {
     }
 
     #[test]
-    fn change_pct_by_hand() {
-        assert!(close(change_pct(90.0, 100.0), -10.0));
-        assert!(close(change_pct(123.0, 100.0), 23.0));
-        assert!(!change_pct(1.0, 0.0).is_finite());
+    fn median_by_hand() {
+        assert_eq!(median(&[]), None);
+        assert_eq!(median(&[5.0, 1.0, 3.0]), Some(3.0));
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), Some(2.5));
     }
 
     #[test]
@@ -370,24 +436,39 @@ mod tests {
     }
 
     #[test]
-    fn table_aligns_columns_and_compares_with_the_baseline() {
-        let mace = FinishStats::from_steps(&[90.0, 90.0]).unwrap();
+    fn finish_table_aligns_columns_in_whole_steps() {
+        let mace = FinishStats::from_steps(&[90.0, 91.0]).unwrap();
         let opp = FinishStats::from_steps(&[100.0, 100.0]).unwrap();
         let rows = vec![("mace".to_string(), mace), ("Opportunistic".to_string(), opp)];
-        let table = format_finish_table(&rows, Some("opportunistic"));
+        let table = format_finish_table(&rows);
         let lines: Vec<&str> = table.lines().collect();
         assert_eq!(lines.len(), 3, "{table}");
-        assert!(lines[0].starts_with("strategy "), "{table}");
-        assert!(lines[0].ends_with("worst 25% vs Opportunistic"), "{table}");
-        assert!(lines[1].starts_with("mace ") && lines[1].ends_with("-10.0%"), "{table}");
-        assert!(lines[2].ends_with("+0.0%"), "{table}");
-        // Right-aligned numeric columns end at the same character position on every line.
+        assert!(lines[0].starts_with("strategy ") && lines[0].ends_with("worst 25%"), "{table}");
+        // Right-aligned numeric columns end at the same character position on every line;
+        // the mean 90.5 shows as a whole step, like every other table and figure label.
         let mean_end = lines[0].find("mean").unwrap() + "mean".len();
-        assert_eq!(&lines[1][mean_end - 4..mean_end], "90.0", "{table}");
-        assert_eq!(&lines[2][mean_end - 5..mean_end], "100.0", "{table}");
+        assert_eq!(&lines[1][mean_end - 2..mean_end], "90", "{table}");
+        assert_eq!(&lines[2][mean_end - 3..mean_end], "100", "{table}");
+        assert!(!table.contains('.'), "whole steps only: {table}");
+    }
 
-        let plain = format_finish_table(&rows, None);
-        assert!(!plain.contains(" vs "), "{plain}");
-        assert!(plain.lines().next().unwrap().ends_with("worst 25%"), "{plain}");
+    #[test]
+    fn comparison_table_shows_change_interval_and_verdict() {
+        let seeded = |v: &[f64]| -> Vec<(u64, f64)> {
+            v.iter().enumerate().map(|(i, &x)| (i as u64, x)).collect()
+        };
+        let a = seeded(&[100.0, 110.0, 90.0, 120.0]);
+        let b = seeded(&[110.0, 115.0, 100.0, 125.0]);
+        let c = paired::compare(&a, &b).unwrap();
+        let table = format_comparison_table(&[("MACE".to_string(), c)]);
+        let lines: Vec<&str> = table.lines().collect();
+        assert!(lines[0].starts_with("strategy  pairs  mean change"), "{table}");
+        // The hand-computed example of `paired`: -6.7 %, [-10.7 %, -2.6 %], faster.
+        for want in ["-6.7%", "-8", "[-10.7%, -2.6%]", "4/0/0", "faster"] {
+            assert!(lines[1].contains(want), "{want} missing: {table}");
+        }
+        assert_eq!(fmt_pct_interval((f64::NAN, 1.0)), "-");
+        assert_eq!(fmt_steps_interval((-610.4, -213.6)), "[-610, -214]");
+        assert_eq!(fmt_signed_steps(412.6), "+413");
     }
 }

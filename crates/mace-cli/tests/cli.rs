@@ -355,8 +355,8 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 }
 
 /// The reproducible content of a run directory: summary.csv without the wall-clock columns,
-/// and progress.csv and aggregate.csv whole.
-fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String) {
+/// and progress.csv, aggregate.csv and comparisons.csv whole.
+fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String, String) {
     let (header, rows) = read_csv(&dir.join("summary.csv"));
     let wall: Vec<usize> = header
         .iter()
@@ -375,7 +375,7 @@ fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String) {
         .collect();
     let read =
         |name: &str| fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
-    (kept, read("progress.csv"), read("aggregate.csv"))
+    (kept, read("progress.csv"), read("aggregate.csv"), read("comparisons.csv"))
 }
 
 /// `<repo root>/../shared/foxglove-schemas`, or `None` after printing why.
@@ -480,7 +480,8 @@ fn run_writes_every_output() {
     let out = dir.0.join("out");
     let output = mace_run(&map, &cfg, &out, &["--seeds", "2", "--threads", "2"]);
     let stdout = text(&output.stdout);
-    assert!(stdout.contains("mean vs Opportunistic"), "{stdout}");
+    assert!(stdout.contains("change in finish time; negative = faster"), "{stdout}");
+    assert!(stdout.contains("95% interval") && stdout.contains("won/lost/tied"), "{stdout}");
     assert_eq!(text(&output.stderr).lines().count(), 6, "one progress line per trial");
 
     let (header, rows) = read_csv(&out.join("summary.csv"));
@@ -520,9 +521,17 @@ fn run_writes_every_output() {
     let (header, agg) = read_csv(&out.join("aggregate.csv"));
     assert_eq!(header[..5], ["map", "strategy", "trials", "finished", "mean_steps"]);
     assert_eq!(agg.len(), 3);
+    let at = |name: &str| header.iter().position(|h| h == name).unwrap();
     let opp = agg.iter().find(|a| a[1] == "opportunistic").unwrap();
-    assert_eq!(opp.last().unwrap(), "0");
+    assert_eq!(opp[at("pairs_vs_opportunistic")], "", "no comparison with itself");
+    let mace = agg.iter().find(|a| a[1] == "mace").unwrap();
+    assert_eq!(mace[at("pairs_vs_opportunistic")], "2");
+    let verdict = &mace[at("mean_verdict_vs_opportunistic")];
+    assert!(["faster", "slower", "no clear difference"].contains(&verdict.as_str()), "{verdict}");
     assert!(agg.iter().all(|a| a[2] == "2"));
+    let (header, comparisons) = read_csv(&out.join("comparisons.csv"));
+    assert_eq!(header[..4], ["map", "strategy", "baseline", "pairs"]);
+    assert_eq!(comparisons.len(), 6, "every ordered pair of the three strategies");
 
     for stem in ["finish_steps_room", "coverage_room"] {
         let img = image::open(out.join("plots").join(format!("{stem}.png"))).expect("a PNG");

@@ -23,7 +23,7 @@ pub enum Command {
     Map(map::Args),
     /// Check a MovingAI scenario file's optimal path lengths on a map.
     Scen(scen::Args),
-    /// The paper's experiment end to end: the four maps x every strategy x 20 seeds, the
+    /// The reported experiment end to end: the four maps x every strategy x 100 seeds, the
     /// connectivity analysis, and docs/results.md with its figures.
     Experiment(experiment::Args),
     /// Connectivity metrics of a map: graph sizes, top-5 % current-flow betweenness,

@@ -53,8 +53,9 @@ pub struct CfbMapInput<'a> {
     pub truth: &'a TruthGrid,
     /// The edges to draw (normally the top 5% by CFB); higher values are drawn on top.
     pub edges: Vec<CfbEdge>,
-    /// The values at the two ends of the colour scale. `None`: the edges' own min and max.
-    /// Pass the same range for every map to make the maps comparable, as the paper does.
+    /// The values at the two ends of the colour scale. `None`: the edges' own min and max,
+    /// so each map uses the whole scale (the colour bar shows the values). A range shared
+    /// across maps makes a map whose values are all low one colour.
     pub value_range: Option<(f64, f64)>,
 }
 
@@ -428,7 +429,7 @@ impl Figure for CfbScatterInput {
         let arrow = SCATTER_GREEN.stroke_width(3);
         let xa = (px.end - 90, py.end + 56);
         draw_arrow(root, xa, (px.end, xa.1), arrow)?;
-        let ya = (px.start - 76, py.start + 90);
+        let ya = (px.start - 76, py.start + 160);
         draw_arrow(root, ya, (ya.0, py.start), arrow)?;
         let note = text(16.0).color(&SCATTER_GREEN).pos(Pos::new(HPos::Right, VPos::Center));
         let at = (xa.0 - 8, xa.1 + text_nudge_px(target, 16.0, VPos::Center));
@@ -438,7 +439,7 @@ impl Figure for CfbScatterInput {
             .transform(FontTransform::Rotate270)
             .pos(Pos::new(HPos::Center, VPos::Center));
         let at = (ya.0 - 14, (ya.1 + py.start) / 2);
-        root.draw(&Text::new("better", at, note_up)).map_err(draw_err)?;
+        root.draw(&Text::new("better for opportunistic", at, note_up)).map_err(draw_err)?;
 
         let dot = RGBColor(40, 40, 40);
         chart

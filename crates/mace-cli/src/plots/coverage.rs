@@ -1,9 +1,17 @@
 //! Fig. 4 of the paper for one map: global coverage (union of the robots' maps, top) and
 //! shared coverage (intersection, bottom) over time, one line per strategy at the mean over
-//! trials with a semi-transparent ±1 std band (clamped to 0–1). The aggregation itself is
-//! [`crate::stats::CoverageBand`].
+//! trials with a semi-transparent ±1 std band (clamped to 0–1), both said in a footnote on
+//! the figure. The time axis starts at step 0 and ends where the picture stops changing:
+//! the first sampled step from which on every mean curve stays within [`SETTLED_TOL`] of
+//! its final value (a footnote gives that step and the last trial's), so one slow trial
+//! does not squeeze every curve into the left half. The aggregation itself is
+//! [`crate::stats::CoverageBand`]; a `progress.csv` with a step-0 row starts the curves at
+//! 0, one without it (older runs) at the first sample.
 
-use super::{Figure, Target, draw_err, strategy_colours, text, text_nudge_px, write_figure};
+use super::{
+    Figure, Target, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
+    text, text_nudge_px, write_figure,
+};
 use crate::stats::CoverageBand;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -21,6 +29,9 @@ pub struct CoveragePlotInput {
     pub map: String,
     /// One band per strategy, in legend order.
     pub series: Vec<(String, CoverageBand)>,
+    /// Seconds per step (the map's `step_duration_s`), shown with the axis unit; `None`
+    /// leaves it out.
+    pub step_s: Option<f64>,
 }
 
 /// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
@@ -36,6 +47,11 @@ pub fn write_coverage_plot(
 }
 
 const TITLE_PX: u32 = 56;
+const FOOTNOTE_PX: u32 = 52;
+
+/// How close (coverage fraction) every mean curve must be to its final value for the time
+/// axis to end: half a percentage point.
+pub const SETTLED_TOL: f64 = 0.005;
 
 /// The most points a line or band is drawn with, about one per 1.5 px of plot width. Trials
 /// can run for tens of thousands of steps; more points than pixels makes the SVG large,
@@ -61,15 +77,18 @@ impl Figure for CoveragePlotInput {
             let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
             title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
         }
-        let (upper, lower) = body.split_vertically((h - TITLE_PX) / 2);
+        let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
+        let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
         let colours = strategy_colours(&self.series.iter().map(|(n, _)| n).collect::<Vec<_>>());
         let last_step = self.series.iter().filter_map(|(_, b)| b.steps.last()).max().copied();
-        let x_max = last_step.unwrap_or(1).max(1) as f64;
+        let end = settled_step(&self.series).unwrap_or(1).max(1);
+        let x_desc = format!("time (steps{})", seconds_per_step(self.step_s));
+        let axes = Axes { x_max: end as f64, x_desc: &x_desc };
         draw_panel(
             &upper,
             "Global coverage (known to any robot)",
             "global coverage",
-            x_max,
+            &axes,
             &self.series,
             &colours,
             |b| (&b.global_mean, &b.global_std),
@@ -78,12 +97,53 @@ impl Figure for CoveragePlotInput {
             &lower,
             "Shared coverage (known to every robot)",
             "shared coverage",
-            x_max,
+            &axes,
             &self.series,
             &colours,
             |b| (&b.shared_mean, &b.shared_std),
-        )
+        )?;
+
+        let mut notes = vec![
+            "Lines: mean over trials (a trial that has ended keeps its final value). Bands: ±1 std."
+                .to_string(),
+        ];
+        if let Some(last) = last_step.filter(|&l| l > end) {
+            notes.push(format!(
+                "The axis ends at step {end}: from there every mean curve stays within {} points \
+                 of its final value (the last trial ended at step {last}).",
+                100.0 * SETTLED_TOL
+            ));
+        }
+        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, note) in notes.iter().enumerate() {
+            let y = 14 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
+            footnote.draw(&Text::new(note.as_str(), (16, y), style.clone())).map_err(draw_err)?;
+        }
+        Ok(())
     }
+}
+
+/// The step where the time axis ends: the first sampled step from which on every mean
+/// curve (global and shared, each strategy) stays within [`SETTLED_TOL`] of its final
+/// value. `None` without samples.
+fn settled_step(series: &[(String, CoverageBand)]) -> Option<u64> {
+    let mut end = None;
+    for (_, b) in series {
+        for means in [&b.global_mean, &b.shared_mean] {
+            let Some(&last) = means.last() else { continue };
+            let k = means.iter().rposition(|m| (m - last).abs() > SETTLED_TOL).map_or(0, |i| i + 1);
+            end = end.max(Some(b.steps[k]));
+        }
+    }
+    end
+}
+
+/// What both panels share about the axes.
+struct Axes<'a> {
+    /// The last step shown.
+    x_max: f64,
+    /// The time axis' description.
+    x_desc: &'a str,
 }
 
 /// Indices `0, k, 2k, …` plus the last index, at most about `max` of them.
@@ -104,7 +164,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     y_desc: &str,
-    x_max: f64,
+    axes: &Axes<'_>,
     series: &[(String, CoverageBand)],
     colours: &[RGBColor],
     pick: impl Fn(&CoverageBand) -> (&Vec<f64>, &Vec<f64>),
@@ -118,15 +178,15 @@ fn draw_panel<DB: DrawingBackend>(
         .x_label_area_size(52)
         .y_label_area_size(70)
         // A little headroom so a curve at 1.0 is not hidden under the frame.
-        .build_cartesian_2d(0.0..x_max, 0.0..1.02)
+        .build_cartesian_2d(0.0..axes.x_max, 0.0..1.02)
         .map_err(draw_err)?;
     chart
         .configure_mesh()
-        .x_labels(8)
+        .x_labels(step_tick_count(axes.x_max, 8))
         .y_labels(6)
-        .x_label_formatter(&|x: &f64| format!("{x:.0}"))
+        .x_label_formatter(&step_tick_label)
         .y_label_formatter(&|y: &f64| format!("{y:.1}"))
-        .x_desc("step")
+        .x_desc(axes.x_desc)
         .y_desc(y_desc)
         .label_style(text(18.0))
         .axis_desc_style(text(18.0))
@@ -135,10 +195,15 @@ fn draw_panel<DB: DrawingBackend>(
         .draw()
         .map_err(draw_err)?;
 
+    // Only the samples on the axis are drawn (the axis ends at a sampled step).
+    let shown = |band: &CoverageBand| -> Vec<usize> {
+        let n = band.steps.partition_point(|&s| s as f64 <= axes.x_max);
+        sample_indices(n, MAX_POINTS)
+    };
     // Bands first, so no band covers another strategy's line.
     for ((_, band), &colour) in series.iter().zip(colours) {
         let (mean, std) = pick(band);
-        let idx = sample_indices(band.len(), MAX_POINTS);
+        let idx = shown(band);
         let at =
             |i: usize, sign: f64| (band.steps[i] as f64, (mean[i] + sign * std[i]).clamp(0.0, 1.0));
         let mut outline: Vec<(f64, f64)> = idx.iter().map(|&i| at(i, 1.0)).collect();
@@ -151,7 +216,7 @@ fn draw_panel<DB: DrawingBackend>(
     }
     for ((name, band), &colour) in series.iter().zip(colours) {
         let (mean, _) = pick(band);
-        let idx = sample_indices(band.len(), MAX_POINTS);
+        let idx = shown(band);
         let points = idx.iter().map(|&i| (band.steps[i] as f64, mean[i]));
         chart
             .draw_series(LineSeries::new(points, colour.stroke_width(3)))
@@ -179,7 +244,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
-    use super::super::{dark_pixels, render_rgb, render_svg};
+    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
     use super::*;
 
     /// A rising curve `1 − e^{−t/τ}` ending when it reaches 0.99, with a per-trial `τ`.
@@ -207,6 +272,7 @@ pub(super) mod tests {
                 ("Rendezvous".into(), band(&[380.0, 420.0, 460.0], 1.1)),
                 ("Opportunistic".into(), band(&[280.0, 360.0, 520.0], 1.6)),
             ],
+            step_s: Some(1.0),
         }
     }
 
@@ -236,8 +302,48 @@ pub(super) mod tests {
     }
 
     #[test]
+    fn the_axis_ends_where_the_curves_settle_and_says_so() {
+        // Trial A reaches 1.0 at step 100; trial B creeps from 0.995 to 1.0 until step 1000,
+        // so after step 100 both mean curves are within 0.0025 of their final values.
+        let a: Vec<(u64, f64, f64)> =
+            (0..=10).map(|k| (k * 10, k as f64 / 10.0, k as f64 / 10.0)).collect();
+        let mut b = a.clone();
+        b[10] = (100, 0.995, 0.995);
+        b.extend((11..=100).map(|k| (k * 10, 0.995, 0.995)));
+        b.push((1000, 1.0, 1.0));
+        let band = CoverageBand::from_trials(&[a, b]);
+        assert_eq!(band.steps[0], 0, "a step-0 row starts the curve at 0");
+        let series = vec![("MACE".to_string(), band)];
+        assert_eq!(settled_step(&series), Some(100));
+        let input = CoveragePlotInput { map: "m".into(), series, step_s: Some(0.5) };
+        let svg = render_svg(&input).unwrap();
+        assert!(svg.contains("The axis ends at step 100"), "cut explained");
+        assert!(svg.contains("the last trial ended at step 1000"));
+        assert!(svg.contains("time (steps; 1 step = 0.5 s)"), "axis unit");
+        assert!(svg.contains("Bands: ±1 std"), "band explained");
+        // Without a step-0 row the curve starts at the first sample; nothing is invented.
+        let late = CoverageBand::from_trials(&[vec![(10u64, 0.1, 0.1), (20, 1.0, 1.0)]]);
+        assert_eq!(late.steps, vec![10, 20]);
+    }
+
+    #[test]
+    fn a_one_step_trial_gets_whole_step_ticks() {
+        let band = CoverageBand::from_trials(&[vec![(0u64, 0.5, 0.2), (1, 1.0, 1.0)]]);
+        let input = CoveragePlotInput {
+            map: "m".into(),
+            series: vec![("MACE".into(), band)],
+            step_s: None,
+        };
+        let svg = render_svg(&input).unwrap();
+        // Ticks 0 and 1 once per panel on the time axis, nothing in between.
+        let texts = svg_texts(&svg);
+        let count = |t: &str| texts.iter().filter(|x| *x == t).count();
+        assert_eq!((count("0"), count("1")), (2, 2), "{texts:?}");
+    }
+
+    #[test]
     fn empty_input_still_draws_axes() {
-        let input = CoveragePlotInput { map: "empty".into(), series: vec![] };
+        let input = CoveragePlotInput { map: "empty".into(), series: vec![], step_s: None };
         let svg = render_svg(&input).unwrap();
         assert!(svg.contains("shared coverage"));
     }

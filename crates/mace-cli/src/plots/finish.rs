@@ -1,10 +1,14 @@
 //! Fig. 3 of the paper for one map: the exploration finish step of each strategy as a
 //! marker at the mean with min–max whiskers, in two panels — all trials (top) and the worst
 //! 25% of trials (bottom; whiskers from the smallest step inside the worst group to the
-//! overall maximum).
+//! overall maximum). The footnote says so on the figure; the value next to each marker is
+//! rounded like the tables ([`crate::stats::fmt_steps`]).
 
-use super::{Figure, Target, draw_err, strategy_colours, text, text_nudge_px, write_figure};
-use crate::stats::FinishStats;
+use super::{
+    Figure, Target, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
+    text, text_nudge_px, write_figure,
+};
+use crate::stats::{FinishStats, fmt_steps};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -21,6 +25,9 @@ pub struct FinishPlotInput {
     pub map: String,
     /// One entry per strategy, in the order they appear on the x axis.
     pub strategies: Vec<(String, FinishStats)>,
+    /// Seconds per step (the map's `step_duration_s`), shown with the axis unit; `None`
+    /// leaves it out.
+    pub step_s: Option<f64>,
 }
 
 /// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
@@ -36,7 +43,7 @@ pub fn write_finish_plot(
 }
 
 const TITLE_PX: u32 = 56;
-const FOOTNOTE_PX: u32 = 30;
+const FOOTNOTE_PX: u32 = 52;
 
 impl Figure for FinishPlotInput {
     fn size_px(&self) -> (u32, u32) {
@@ -77,16 +84,22 @@ impl Figure for FinishPlotInput {
             .iter()
             .map(|(_, s)| Whisker { mean: s.worst25_mean, lo: s.worst25_min, hi: s.max })
             .collect();
+        let y_desc = format!("finish time (steps{})", seconds_per_step(self.step_s));
         let all_caption = panel_caption("All trials", self, |s| s.n);
-        draw_panel(&upper, target, &all_caption, &names, &colours, &all)?;
+        draw_panel(&upper, target, &all_caption, &y_desc, &names, &colours, &all)?;
         let worst_caption = panel_caption("Worst 25% of trials", self, |s| s.worst25_n);
-        draw_panel(&lower, target, &worst_caption, &names, &colours, &worst)?;
+        draw_panel(&lower, target, &worst_caption, &y_desc, &names, &colours, &worst)?;
 
+        let mut notes = vec![
+            "Marker and value: mean. Whiskers: min to max (top); lowest to highest of the worst 25% (bottom).",
+        ];
         if self.strategies.iter().any(|(_, s)| s.n_finished < s.n) {
-            let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
-            let note = "* includes trials that did not finish, counted at their last step";
-            let y = FOOTNOTE_PX as i32 / 2 + text_nudge_px(target, 16.0, VPos::Center);
-            footnote.draw(&Text::new(note, (16, y), style)).map_err(draw_err)?;
+            notes.push("* includes trials that did not finish, counted at their last step");
+        }
+        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, note) in notes.iter().enumerate() {
+            let y = 14 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
+            footnote.draw(&Text::new(*note, (16, y), style.clone())).map_err(draw_err)?;
         }
         Ok(())
     }
@@ -114,6 +127,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     target: Target,
     caption: &str,
+    y_desc: &str,
     names: &[String],
     colours: &[RGBColor],
     values: &[Whisker],
@@ -156,9 +170,9 @@ fn draw_panel<DB: DrawingBackend>(
         .disable_x_mesh()
         .x_labels(k + 1)
         .x_label_formatter(&label_for)
-        .y_labels(6)
-        .y_label_formatter(&|y: &f64| format!("{y:.0}"))
-        .y_desc("finish step")
+        .y_labels(step_tick_count(y1 - y0, 6))
+        .y_label_formatter(&step_tick_label)
+        .y_desc(y_desc)
         .label_style(text(18.0))
         .axis_desc_style(text(18.0))
         .bold_line_style(RGBColor(200, 200, 200))
@@ -194,8 +208,7 @@ fn draw_panel<DB: DrawingBackend>(
             chart.backend_coord(&(x + cap, v.mean)).0 - chart.backend_coord(&(x, v.mean)).0;
         let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
         let offset = (cap_px + 8, text_nudge_px(target, 16.0, VPos::Center));
-        let label =
-            EmptyElement::at((x, v.mean)) + Text::new(format!("{:.0}", v.mean), offset, style);
+        let label = EmptyElement::at((x, v.mean)) + Text::new(fmt_steps(v.mean), offset, style);
         chart.draw_series([label]).map_err(draw_err)?;
     }
     Ok(())
@@ -203,7 +216,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
-    use super::super::{dark_pixels, render_rgb, render_svg};
+    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
     use super::*;
 
     pub(crate) fn sample(map: &str) -> FinishPlotInput {
@@ -215,6 +228,7 @@ pub(super) mod tests {
                 ("Rendezvous".into(), stats(&[3300.0, 3500.0, 3650.0, 3900.0])),
                 ("Opportunistic".into(), stats(&[2800.0, 3200.0, 3300.0, 4300.0])),
             ],
+            step_s: Some(1.0),
         }
     }
 
@@ -242,6 +256,28 @@ pub(super) mod tests {
         }
         assert!(svg.contains("font-family=\"sans-serif\""));
         assert!(svg.contains("All trials (n = 4)") && svg.contains("Worst 25% of trials (n = 1)"));
+        assert!(svg.contains("Whiskers: min to max"), "whiskers explained");
+        assert!(svg.contains("finish time (steps; 1 step = 1 s)"), "axis unit");
+        // Means 3112.5, 3587.5 and 3400 show as whole steps, as in the tables.
+        let texts = svg_texts(&svg);
+        assert!(texts.iter().any(|t| t == "3112"), "rounded mean label: {texts:?}");
+    }
+
+    #[test]
+    fn a_one_step_trial_gets_whole_step_ticks() {
+        let one = FinishStats::from_steps(&[1.0]).unwrap();
+        let input = FinishPlotInput {
+            map: "tiny".into(),
+            strategies: vec![("MACE".into(), one)],
+            step_s: None,
+        };
+        let svg = render_svg(&input).unwrap();
+        // The axis spans 0..2 and plotters puts ticks at 0, 0.5, 1, 1.5, 2; formatted as
+        // whole numbers those read `0 0 1 2 2`. Only the whole ones are labelled now: 0 and
+        // 2 once per panel, 1 once per panel plus the mean's label.
+        let texts = svg_texts(&svg);
+        let count = |t: &str| texts.iter().filter(|x| *x == t).count();
+        assert_eq!((count("0"), count("1"), count("2")), (2, 4, 2), "{texts:?}");
     }
 
     #[test]
@@ -250,7 +286,7 @@ pub(super) mod tests {
         input.strategies[2].1 = FinishStats::from_trials(&[(100.0, true), (400.0, false)]).unwrap();
         let svg = render_svg(&input).unwrap();
         assert!(svg.contains("Opportunistic*") && svg.contains("did not finish"));
-        let empty = FinishPlotInput { map: "maze".into(), strategies: vec![] };
+        let empty = FinishPlotInput { map: "maze".into(), strategies: vec![], step_s: None };
         assert!(render_svg(&empty).unwrap().contains("no trials"));
     }
 }

@@ -9,24 +9,26 @@
 //! | Fig. 4, global and shared coverage over time | [`write_coverage_plot`] | [`COVERAGE_STEM`] |
 //! | Fig. 5, top-5% CFB edges on the map | [`write_cfb_map_plot`] | [`CFB_MAP_STEM`] |
 //! | Fig. 6, top-5% CFB mean against `P_encounter` | [`write_cfb_scatter_plot`] | [`CFB_SCATTER_STEM`] |
+//! | window outcomes per strategy (pursued by none / some / all × met / missed) | [`write_window_plot`] | [`WINDOWS_STEM`] |
+//!
+//! Every figure says on itself what its marks mean (markers, whiskers, bands) and the unit
+//! of its axes; step axes carry whole-step ticks only ([`step_tick_label`]).
 //!
 //! Text uses the embedded font of [`fonts`], so PNGs need no system fonts.
 
-// Figs. 5 and 6 belong to the connectivity analysis (SPEC §9), whose command is not wired
-// yet; `mace run` draws only Figs. 3 and 4. Remove the allow when that command uses them.
-#[allow(dead_code)]
 mod cfb;
 mod coverage;
 mod finish;
 pub mod fonts;
+mod windows;
 
-#[allow(unused_imports)]
 pub use cfb::{
     CFB_MAP_STEM, CFB_SCATTER_STEM, CfbEdge, CfbMapInput, CfbScatterInput, CfbScatterPoint,
     write_cfb_map_plot, write_cfb_scatter_plot,
 };
 pub use coverage::{COVERAGE_STEM, CoveragePlotInput, write_coverage_plot};
 pub use finish::{FINISH_STEM, FinishPlotInput, write_finish_plot};
+pub use windows::{WINDOWS_STEM, WindowBarGroup, WindowPlotInput, write_window_plot};
 
 use anyhow::Context as _;
 use image::RgbImage;
@@ -140,6 +142,37 @@ fn text_nudge_px(target: Target, size_px: f64, v: plotters::style::text_anchor::
     (k * size_px).round() as i32
 }
 
+/// The label of a tick on an axis of steps: the whole number, or nothing for a tick that
+/// plotters placed between two whole steps (a trial that ends at step 1 would otherwise
+/// get the ticks `0 0 0 1 1 1`).
+fn step_tick_label(v: &f64) -> String {
+    let r = v.round();
+    if (v - r).abs() > 1e-6 {
+        String::new()
+    } else if r == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{r:.0}")
+    }
+}
+
+/// How many ticks to ask plotters for on a step axis spanning `span` steps: `max`, but no
+/// more than there are whole steps in the span.
+fn step_tick_count(span: f64, max: usize) -> usize {
+    if !span.is_finite() || span <= 0.0 {
+        return 2;
+    }
+    (span.floor() as usize + 1).clamp(2, max.max(2))
+}
+
+/// `"; 1 step = 0.5 s"` for a known step duration, else nothing: appended to the
+/// description of a step axis.
+fn seconds_per_step(step_s: Option<f64>) -> String {
+    step_s
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .map_or(String::new(), |s| format!("; 1 step = {s} s"))
+}
+
 /// Okabe–Ito colours (distinguishable with the common colour-vision deficiencies).
 const OI_BLUE: RGBColor = RGBColor(0, 114, 178);
 const OI_VERMILLION: RGBColor = RGBColor(213, 94, 0);
@@ -189,6 +222,18 @@ fn dark_pixels(img: &RgbImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> usize 
     n
 }
 
+/// The text of every `<text>` element of an SVG, trimmed, in document order.
+#[cfg(test)]
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -216,6 +261,8 @@ mod tests {
         );
         written.extend(write_cfb_map_plot(&dir, CFB_MAP_STEM, &map).unwrap());
         written.extend(write_cfb_scatter_plot(&dir, CFB_SCATTER_STEM, &scatter).unwrap());
+        written
+            .extend(write_window_plot(&dir, WINDOWS_STEM, &windows::tests::sample("m")).unwrap());
         let names: Vec<String> =
             written.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
         assert_eq!(
@@ -229,6 +276,8 @@ mod tests {
                 "cfb_top5.svg",
                 "cfb_vs_p_encounter.png",
                 "cfb_vs_p_encounter.svg",
+                "windows.png",
+                "windows.svg",
             ]
         );
         for path in &written {
@@ -250,6 +299,22 @@ mod tests {
         let err = write_finish_plot(&file, "x", &finish::tests::sample("m")).unwrap_err();
         assert!(format!("{err:#}").contains(&file.display().to_string()), "{err:#}");
         std::fs::remove_file(&file).unwrap();
+    }
+
+    #[test]
+    fn step_ticks_are_whole_steps() {
+        // plotters' ticks on 0..1: 0, 0.2, … 1.0; only the whole ones get a label.
+        let labels: Vec<String> =
+            [0.0, 0.2, 0.4, 0.6, 0.8, 1.0].iter().map(step_tick_label).collect();
+        assert_eq!(labels, ["0", "", "", "", "", "1"]);
+        assert_eq!(step_tick_label(&-0.0), "0");
+        assert_eq!(step_tick_label(&6000.0), "6000");
+        assert_eq!(step_tick_count(1.0, 8), 2);
+        assert_eq!(step_tick_count(3.0, 8), 4);
+        assert_eq!(step_tick_count(10_000.0, 8), 8);
+        assert_eq!(seconds_per_step(Some(0.5)), "; 1 step = 0.5 s");
+        assert_eq!(seconds_per_step(Some(1.0)), "; 1 step = 1 s");
+        assert_eq!(seconds_per_step(None), "");
     }
 
     #[test]

@@ -1,0 +1,262 @@
+//! The window-outcome figure for one map: per strategy, the communication windows (MACE) or
+//! meetings (Rendezvous) per trial in three bars — pursued by no robot, by some (one of a
+//! pair) and by all (both) — each split into met (solid), missed (pale) and still open when
+//! the trial ended (outlined). The counting is [`crate::windows_report`]'s; this file only
+//! draws.
+
+use super::{Figure, Target, draw_err, strategy_colours, text, text_nudge_px, write_figure};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::{Path, PathBuf};
+
+/// Suggested file stem: `windows_<map>.png` / `.svg`.
+pub const WINDOWS_STEM: &str = "windows";
+
+/// One strategy's bars.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowBarGroup {
+    /// Shown under the group (e.g. `MACE windows`, `Rendezvous meetings`).
+    pub label: String,
+    /// The strategy's label, which picks its colour.
+    pub strategy: String,
+    /// Under each bar: the three pursuit cases (`none`, `one`, `both` for a pair).
+    pub case_labels: [String; 3],
+    /// Per trial, `[case][met, missed, open at end]`.
+    pub per_trial: [[f64; 3]; 3],
+}
+
+/// What the figure shows for one map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowPlotInput {
+    /// Map name, shown in the title (empty: no title).
+    pub map: String,
+    /// One group per strategy (and kind), left to right.
+    pub groups: Vec<WindowBarGroup>,
+}
+
+/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
+///
+/// # Errors
+/// When a file cannot be written or drawing fails.
+pub fn write_window_plot(
+    out_dir: &Path,
+    stem: &str,
+    input: &WindowPlotInput,
+) -> anyhow::Result<Vec<PathBuf>> {
+    write_figure(out_dir, stem, input)
+}
+
+const TITLE_PX: u32 = 56;
+const LEGEND_PX: u32 = 40;
+const FOOTNOTE_PX: u32 = 58;
+/// Bars per group plus one bar's width of gap.
+const SLOTS: f64 = 4.0;
+const BAR_HALF: f64 = 0.4;
+/// Colour of the "open at end" part's fill.
+const OPEN_FILL: RGBColor = WHITE;
+
+impl WindowPlotInput {
+    fn colours(&self) -> Vec<RGBColor> {
+        strategy_colours(&self.groups.iter().map(|g| g.strategy.as_str()).collect::<Vec<_>>())
+    }
+}
+
+impl Figure for WindowPlotInput {
+    fn size_px(&self) -> (u32, u32) {
+        (360 + 300 * self.groups.len().max(1) as u32, 700)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        target: Target,
+    ) -> anyhow::Result<()> {
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (w, h) = self.size_px();
+        let (title, rest) = root.split_vertically(TITLE_PX);
+        if !self.map.is_empty() {
+            let style = text(28.0).pos(Pos::new(HPos::Center, VPos::Center));
+            let label = format!("Communication windows and meetings: {}", self.map);
+            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
+            title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
+        }
+        let (legend, rest) = rest.split_vertically(LEGEND_PX);
+        let (body, footnote) = rest.split_vertically(h - TITLE_PX - LEGEND_PX - FOOTNOTE_PX);
+        draw_legend(&legend, target)?;
+
+        let k = self.groups.len();
+        let totals: Vec<f64> =
+            self.groups.iter().flat_map(|g| g.per_trial.iter().map(|c| c.iter().sum())).collect();
+        let top = totals.iter().copied().fold(0.0f64, f64::max);
+        let y_max = if top > 0.0 { top * 1.18 } else { 1.0 };
+        let x_max = (k.max(1) as f64) * SLOTS - 1.0 - 0.4;
+        let mut chart = ChartBuilder::on(&body)
+            .margin_left(14)
+            .margin_right(28)
+            .margin_top(6)
+            .margin_bottom(4)
+            .x_label_area_size(70)
+            .y_label_area_size(76)
+            .build_cartesian_2d(-0.6..x_max, 0.0..y_max)
+            .map_err(draw_err)?;
+        let case_at = |x: &f64| -> String {
+            let i = x.round();
+            if (x - i).abs() > 1e-6 || i < 0.0 {
+                return String::new();
+            }
+            let (g, c) = ((i / SLOTS).floor() as usize, (i as usize) % SLOTS as usize);
+            match self.groups.get(g) {
+                Some(group) if c < 3 => group.case_labels[c].clone(),
+                _ => String::new(),
+            }
+        };
+        let decimals = if y_max < 5.0 { 1 } else { 0 };
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels((k.max(1) as f64 * SLOTS) as usize + 1)
+            .x_label_formatter(&case_at)
+            .y_labels(6)
+            .y_label_formatter(&|y: &f64| format!("{y:.decimals$}"))
+            .y_desc("per trial (windows or meetings)")
+            .label_style(text(18.0))
+            .axis_desc_style(text(18.0))
+            .bold_line_style(RGBColor(210, 210, 210))
+            .light_line_style(WHITE)
+            .draw()
+            .map_err(draw_err)?;
+
+        if k == 0 {
+            let style = text(18.0).pos(Pos::new(HPos::Center, VPos::Center));
+            chart
+                .draw_series([Text::new(
+                    "no windows or meetings",
+                    (x_max / 2.0, y_max / 2.0),
+                    style,
+                )])
+                .map_err(draw_err)?;
+        }
+        for (g, (group, &colour)) in self.groups.iter().zip(&self.colours()).enumerate() {
+            for (c, parts) in group.per_trial.iter().enumerate() {
+                let x = g as f64 * SLOTS + c as f64;
+                let (l, r) = (x - BAR_HALF, x + BAR_HALF);
+                let mut base = 0.0;
+                let fills = [colour.filled(), colour.mix(0.3).filled(), OPEN_FILL.filled()];
+                for (part, fill) in parts.iter().zip(fills) {
+                    if *part <= 0.0 {
+                        continue;
+                    }
+                    let rect = Rectangle::new([(l, base), (r, base + part)], fill);
+                    let edge =
+                        Rectangle::new([(l, base), (r, base + part)], colour.stroke_width(2));
+                    chart.draw_series([rect, edge]).map_err(draw_err)?;
+                    base += part;
+                }
+                let style = text(16.0).pos(Pos::new(HPos::Center, VPos::Bottom));
+                let label =
+                    EmptyElement::at((x, base)) + Text::new(format!("{base:.1}"), (0, -4), style);
+                chart.draw_series([label]).map_err(draw_err)?;
+            }
+            // The group's name under its three case labels.
+            let (cx, cy) = chart.backend_coord(&(g as f64 * SLOTS + 1.0, 0.0));
+            let style = text(20.0).pos(Pos::new(HPos::Center, VPos::Top));
+            let at = (cx, cy + 36 + text_nudge_px(target, 20.0, VPos::Top));
+            root.draw(&Text::new(group.label.as_str(), at, style)).map_err(draw_err)?;
+        }
+
+        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
+        let notes = [
+            "Bars: mean per trial, by how many of the window's robots pursued it (a pair: none / one / both;",
+            "a meeting: none / some / all of the team). Label: the bar's total.",
+        ];
+        for (i, note) in notes.iter().enumerate() {
+            let y = 16 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
+            footnote.draw(&Text::new(*note, (16, y), style.clone())).map_err(draw_err)?;
+        }
+        Ok(())
+    }
+}
+
+/// Swatches for met / missed / open at end, in neutral grey (each strategy's bars use its
+/// own colour the same way).
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    target: Target,
+) -> anyhow::Result<()> {
+    let grey = RGBColor(90, 90, 90);
+    let items = [
+        ("met", grey.filled()),
+        ("missed", grey.mix(0.3).filled()),
+        ("open when the trial ended", OPEN_FILL.filled()),
+    ];
+    let style = text(18.0).pos(Pos::new(HPos::Left, VPos::Center));
+    let mut x = 100;
+    let y = LEGEND_PX as i32 / 2;
+    for (label, fill) in items {
+        let corners = [(x, y - 9), (x + 26, y + 9)];
+        area.draw(&Rectangle::new(corners, fill)).map_err(draw_err)?;
+        area.draw(&Rectangle::new(corners, grey.stroke_width(2))).map_err(draw_err)?;
+        let at = (x + 34, y + text_nudge_px(target, 18.0, VPos::Center));
+        area.draw(&Text::new(label, at, style.clone())).map_err(draw_err)?;
+        let (tw, _) = style.font.box_size(label).map_err(|e| anyhow::anyhow!("{e}"))?;
+        x += 34 + tw as i32 + 36;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
+    use super::*;
+
+    pub(crate) fn sample(map: &str) -> WindowPlotInput {
+        let pair = ["none", "one", "both"].map(String::from);
+        WindowPlotInput {
+            map: map.to_string(),
+            groups: vec![
+                WindowBarGroup {
+                    label: "MACE windows".into(),
+                    strategy: "MACE".into(),
+                    case_labels: pair,
+                    per_trial: [[1.0, 12.0, 0.2], [0.5, 3.0, 0.0], [2.0, 0.5, 0.1]],
+                },
+                WindowBarGroup {
+                    label: "Rendezvous meetings".into(),
+                    strategy: "Rendezvous".into(),
+                    case_labels: ["none", "some", "all"].map(String::from),
+                    per_trial: [[0.0; 3], [0.0, 0.5, 0.0], [5.5, 0.2, 0.0]],
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn svg_names_groups_cases_and_totals() {
+        let svg = render_svg(&sample("maze")).unwrap();
+        let texts = svg_texts(&svg);
+        for want in [
+            "Communication windows and meetings: maze",
+            "MACE windows",
+            "Rendezvous meetings",
+            "both",
+            "some",
+            "13.2",
+            "open when the trial ended",
+        ] {
+            assert!(texts.iter().any(|t| t == want), "missing {want}: {texts:?}");
+        }
+        assert!(svg.contains("#0072B2") || svg.contains("#0072b2"), "MACE blue");
+    }
+
+    #[test]
+    fn title_band_and_empty_input() {
+        let titled = render_rgb(&sample("maze")).unwrap();
+        let untitled = render_rgb(&sample("")).unwrap();
+        let band = (titled.width() / 4, 4, 3 * titled.width() / 4, TITLE_PX - 4);
+        assert_eq!(dark_pixels(&untitled, band), 0);
+        assert!(dark_pixels(&titled, band) > 300);
+        let empty = WindowPlotInput { map: "m".into(), groups: vec![] };
+        assert!(render_svg(&empty).unwrap().contains("no windows or meetings"));
+    }
+}
