@@ -516,9 +516,18 @@ fn ratio2(v: Option<f64>) -> String {
     v.map_or("—".to_string(), |v| format!("{v:.2}"))
 }
 
-/// The `results.md` table of one map: one row per strategy and group, with the lookahead
-/// budget (`δ × speed`, metres) stated above it. `strategies` pairs each strategy's label
-/// with its summary; strategies without rows are left out.
+/// What the columns of [`markdown_table`] mean; printed once above the tables.
+pub const TABLE_NOTE: &str = "*Pursued by*: how many of the window's robots went for it (a pair: none / \
+    one / both; a meeting: none / some / all of the team). *Met when … pursued*: the share of those \
+    windows that ended in contact, among those that closed before the trial ended (*open at end* are \
+    left out). *Median distance*: each robot's path distance on its own map to the nearest corridor \
+    cell when the window opened (`t_c − δ`), over robots and windows where it was known. *Travel*: \
+    robot-steps heading for the window (detour and corridor trip); *exploration*: robot-steps with an \
+    ordinary frontier target (— where `summary.csv` has no `explore_steps` column).";
+
+/// The `results.md` table of one map: one row per strategy and group (a strategy without
+/// rows on this map gets one row of zeros), with the lookahead budget (`δ × speed`,
+/// metres) stated above it. `strategies` pairs each strategy's label with its summary.
 pub fn markdown_table(budget_m: Option<f64>, strategies: &[(String, StrategyWindows)]) -> String {
     let mut md = String::new();
     if let Some(b) = budget_m {
@@ -526,12 +535,19 @@ pub fn markdown_table(budget_m: Option<f64>, strategies: &[(String, StrategyWind
     }
     let _ = writeln!(
         md,
-        "| strategy | rows | per trial | pursued by none / some / all | met when none / some / all pursued | open at end | median distance to the corridor at opening | robot-steps per trial: travel / waiting | new cells per robot-step: window travel / exploration |"
+        "| strategy | kind | count | per trial | pursued by none / some / all | met when none / some / all pursued | open at end | median distance to the corridor at opening | robot-steps per trial: travel / waiting | new cells per robot-step: window travel / exploration |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|---|");
     for (label, s) in strategies {
         let explore =
             s.explore.and_then(|e| (e.steps > 0).then(|| e.new_cells as f64 / e.steps as f64));
+        if s.groups.is_empty() {
+            let _ = writeln!(
+                md,
+                "| {label} | windows | 0 | 0.0 | — | — | 0 | — | 0 / 0 | — / {} |",
+                ratio2(explore)
+            );
+        }
         for (group, g) in &s.groups {
             let shares = g.pursuit_shares().map(pct0).join(" / ");
             let rates =
@@ -539,9 +555,9 @@ pub fn markdown_table(budget_m: Option<f64>, strategies: &[(String, StrategyWind
             let open: usize = g.by_pursuit.iter().map(|o| o.open).sum();
             let _ = writeln!(
                 md,
-                "| {label} | {} {} | {:.1} | {shares} | {rates} | {open} | {} | {:.0} / {:.0} | {} / {} |",
-                g.count,
+                "| {label} | {} | {} | {:.1} | {shares} | {rates} | {open} | {} | {:.0} / {:.0} | {} / {} |",
                 group.label(),
+                g.count,
                 per_trial(g.count as f64, s.trials),
                 g.median_dist_at_open_m.map_or("—".to_string(), |d| format!("{d:.0} m")),
                 per_trial(g.travel_steps as f64, s.trials),
@@ -551,16 +567,6 @@ pub fn markdown_table(budget_m: Option<f64>, strategies: &[(String, StrategyWind
             );
         }
     }
-    let _ = writeln!(
-        md,
-        "\n*Pursued by*: how many of the window's robots went for it (a pair: none / one / both; a \
-         meeting: none / some / all of the team). *Met when … pursued*: the share of those windows \
-         that ended in contact, among those that closed before the trial ended (*open at end* are left \
-         out). *Median distance*: each robot's path distance on its own map to the nearest corridor \
-         cell when the window opened (`t_c − δ`), over robots and windows where it was known. *Travel*: \
-         robot-steps heading for the window (detour and corridor trip); *exploration*: robot-steps \
-         with an ordinary frontier target."
-    );
     md
 }
 
@@ -691,7 +697,7 @@ maze,rendezvous,0,meeting,0;1;2,450,900,false,1,50,50,10;20;30,true;false;true,;
     fn markdown_rows_carry_the_numbers() {
         let md = markdown_table(Some(68.0), &[("MACE".to_string(), summary("mace", 2))]);
         assert!(md.starts_with("Lookahead budget `δ × speed`: 68 m."), "{md}");
-        let row = md.lines().find(|l| l.starts_with("| MACE | 4 windows")).expect(&md);
+        let row = md.lines().find(|l| l.starts_with("| MACE | windows | 4 |")).expect(&md);
         // 2 per trial; shares 50 / 25 / 25; met 100 / 0 / 100; 1 open; median 30 m;
         // new cells per travel step 6 / 65 = 0.09 against 1000 / 400 = 2.50 exploring.
         for want in
@@ -699,7 +705,11 @@ maze,rendezvous,0,meeting,0;1;2,450,900,false,1,50,50,10;20;30,true;false;true,;
         {
             assert!(row.contains(want), "{want} missing in {row}");
         }
-        assert!(md.contains("| MACE | 1 forced windows"), "{md}");
+        assert!(md.contains("| MACE | forced windows | 1 |"), "{md}");
+        // A strategy without rows on a map still gets a row.
+        let none = summarise_strategy(&[], 3, None);
+        let md = markdown_table(None, &[("MACE".to_string(), none)]);
+        assert!(md.contains("| MACE | windows | 0 | 0.0 |"), "{md}");
     }
 
     #[test]

@@ -16,7 +16,7 @@ use crate::stats::paired::{BOOTSTRAP_RESAMPLES, Change, PairedComparison, Verdic
 use crate::stats::{
     CoverageBand, fmt_pct, fmt_pct_interval, fmt_signed_steps, fmt_steps, fmt_steps_interval,
 };
-use crate::windows_report::{Group, Pursuit, markdown_table};
+use crate::windows_report::{Group, Pursuit, TABLE_NOTE, markdown_table};
 use mace_sim::Strategy;
 use std::fmt::Write as _;
 
@@ -493,7 +493,7 @@ fn windows_section(md: &mut String, inp: &ReportInputs<'_>) {
     let _ = writeln!(
         md,
         "From `windows.csv` (one row per window or meeting): per map and strategy, unforced windows, \
-         mandatory rendezvous (*forced windows*) and team meetings separately.\n"
+         mandatory rendezvous (*forced windows*) and team meetings separately.\n\n{TABLE_NOTE}\n"
     );
     for m in &inp.manifest.maps {
         let summaries = w.summaries(&m.name, &inp.manifest.strategies, inp.records);
@@ -623,7 +623,7 @@ fn where_the_time_goes(md: &mut String, inp: &ReportInputs<'_>, pairs: &[(Strate
     let _ = writeln!(
         md,
         "Per trial, mean over seeds. *Heading for teammates* counts robot-steps with a MACE detour or \
-         corridor target or a Rendezvous return (a MACE detour still explores the frontiers on its route); \
+         corridor target or a Rendezvous return; \
          *waiting* counts robot-steps standing at a corridor or meeting point; *redundant* counts cells a \
          robot sensed although a teammate already knew them, per explorable cell.\n"
     );
@@ -884,8 +884,8 @@ mod tests {
         let w = WindowData { rows, explore: None };
         let (md, _) = report(Some(&w));
         assert!(md.contains("### maze"), "{md}");
-        assert!(md.contains("| MACE | 4 windows | 1.0 |"), "4 windows over 4 trials: {md}");
-        assert!(md.contains("| Rendezvous | 2 meetings |"), "{md}");
+        assert!(md.contains("| MACE | windows | 4 | 1.0 |"), "4 windows over 4 trials: {md}");
+        assert!(md.contains("| Rendezvous | meetings | 2 |"), "{md}");
         assert!(md.contains("windows_maze.png"));
         // The lookahead budget of the default config: δ × speed.
         let c = mace_sim::SimConfig::default();

@@ -610,4 +610,30 @@ pub(crate) mod tests {
         let mace_line = text.lines().find(|l| l.starts_with("MACE ") && l.contains('%')).unwrap();
         assert!(mace_line.contains("faster") || mace_line.contains("no clear difference"));
     }
+
+    #[test]
+    fn the_window_figure_is_drawn_when_windows_csv_exists() {
+        let recs = records();
+        let refs: Vec<&TrialRecord> = recs.iter().collect();
+        let stats = finish_stats(&["maze".into()], &Strategy::ALL, &refs);
+        let dir = temp_dir("winplot");
+        let plots: Vec<String> = write_plots(&dir, &stats, &refs)
+            .unwrap()
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert!(!plots.iter().any(|p| p.starts_with("windows_")), "no windows.csv: {plots:?}");
+        std::fs::write(dir.join(WINDOWS_FILE), windows_report::tests::FIXTURE).unwrap();
+        std::fs::write(dir.join(SUMMARY_FILE), "map,strategy,seed\n").unwrap();
+        let plots = write_plots(&dir, &stats, &refs).unwrap();
+        let png = plots.iter().find(|p| p.ends_with("windows_maze.png")).expect("window figure");
+        assert!(image::open(png).unwrap().width() > 600);
+        let w = read_window_data(&dir).unwrap().unwrap();
+        let input = window_plot_input("maze", &w.summaries("maze", &Strategy::ALL, &refs));
+        let labels: Vec<&str> = input.groups.iter().map(|g| g.label.as_str()).collect();
+        assert_eq!(labels, ["MACE windows", "Rendezvous meetings"]);
+        // 4 MACE trials: both pursued 1 unforced + 1 forced window, both met.
+        assert_eq!(input.groups[0].per_trial[2], [0.5, 0.0, 0.0]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
