@@ -9,13 +9,12 @@
 //! 0, one without it (older runs) at the first sample.
 
 use super::{
-    Figure, Target, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
-    text, text_nudge_px, write_figure,
+    Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
+    step_tick_label, strategy_colours, text, write_figure,
 };
 use crate::stats::CoverageBand;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 
 /// Suggested file stem: `coverage.png` / `coverage.svg` (add the map name when a run covers
@@ -69,13 +68,10 @@ impl Figure for CoveragePlotInput {
         target: Target,
     ) -> anyhow::Result<()> {
         root.fill(&WHITE).map_err(draw_err)?;
-        let (w, h) = self.size_px();
+        let (_, h) = self.size_px();
         let (title, body) = root.split_vertically(TITLE_PX);
         if !self.map.is_empty() {
-            let style = text(28.0).pos(Pos::new(HPos::Center, VPos::Center));
-            let label = format!("Coverage over time: {}", self.map);
-            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
-            title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
+            draw_title(&title, target, &format!("Coverage over time: {}", self.map), 28.0)?;
         }
         let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
         let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
@@ -114,12 +110,7 @@ impl Figure for CoveragePlotInput {
                 100.0 * SETTLED_TOL
             ));
         }
-        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
-        for (i, note) in notes.iter().enumerate() {
-            let y = 14 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
-            footnote.draw(&Text::new(note.as_str(), (16, y), style.clone())).map_err(draw_err)?;
-        }
-        Ok(())
+        draw_notes(&footnote, target, &notes)
     }
 }
 

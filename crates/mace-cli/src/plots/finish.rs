@@ -5,8 +5,8 @@
 //! rounded like the tables ([`crate::stats::fmt_steps`]).
 
 use super::{
-    Figure, Target, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
-    text, text_nudge_px, write_figure,
+    Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
+    step_tick_label, strategy_colours, text, text_nudge_px, write_figure,
 };
 use crate::stats::{FinishStats, fmt_steps};
 use plotters::coord::Shift;
@@ -57,13 +57,10 @@ impl Figure for FinishPlotInput {
         target: Target,
     ) -> anyhow::Result<()> {
         root.fill(&WHITE).map_err(draw_err)?;
-        let (w, h) = self.size_px();
+        let (_, h) = self.size_px();
         let (title, body) = root.split_vertically(TITLE_PX);
         if !self.map.is_empty() {
-            let style = text(28.0).pos(Pos::new(HPos::Center, VPos::Center));
-            let label = format!("Exploration finish time: {}", self.map);
-            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
-            title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
+            draw_title(&title, target, &format!("Exploration finish time: {}", self.map), 28.0)?;
         }
         let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
         let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
@@ -96,12 +93,7 @@ impl Figure for FinishPlotInput {
         if self.strategies.iter().any(|(_, s)| s.n_finished < s.n) {
             notes.push("* includes trials that did not finish, counted at their last step");
         }
-        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
-        for (i, note) in notes.iter().enumerate() {
-            let y = 14 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
-            footnote.draw(&Text::new(*note, (16, y), style.clone())).map_err(draw_err)?;
-        }
-        Ok(())
+        draw_notes(&footnote, target, &notes)
     }
 }
 

@@ -34,6 +34,7 @@ use anyhow::Context as _;
 use image::RgbImage;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 
 /// Which backend a [`Figure`] is being drawn on, for the few things the two cannot share
@@ -140,6 +141,34 @@ fn text_nudge_px(target: Target, size_px: f64, v: plotters::style::text_anchor::
         VPos::Bottom => 0.0,
     };
     (k * size_px).round() as i32
+}
+
+/// Draws `label` centred in `area` (a figure's title band) at `size_px`.
+fn draw_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    target: Target,
+    label: &str,
+    size_px: f64,
+) -> anyhow::Result<()> {
+    let (w, h) = area.dim_in_pixel();
+    let style = text(size_px).pos(Pos::new(HPos::Center, VPos::Center));
+    let y = h as i32 / 2 + text_nudge_px(target, size_px, VPos::Center);
+    area.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)
+}
+
+/// Draws `notes` as lines of 16 px text from the top left of `area` (a figure's footnote
+/// band), 22 px apart.
+fn draw_notes<DB: DrawingBackend, S: AsRef<str>>(
+    area: &DrawingArea<DB, Shift>,
+    target: Target,
+    notes: &[S],
+) -> anyhow::Result<()> {
+    let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
+    for (i, note) in notes.iter().enumerate() {
+        let y = 14 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
+        area.draw(&Text::new(note.as_ref(), (16, y), style.clone())).map_err(draw_err)?;
+    }
+    Ok(())
 }
 
 /// The label of a tick on an axis of steps: the whole number, or nothing for a tick that

@@ -4,7 +4,10 @@
 //! the trial ended (outlined). The counting is [`crate::windows_report`]'s; this file only
 //! draws.
 
-use super::{Figure, Target, draw_err, strategy_colours, text, text_nudge_px, write_figure};
+use super::{
+    Figure, Target, draw_err, draw_notes, draw_title, strategy_colours, text, text_nudge_px,
+    write_figure,
+};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -73,13 +76,15 @@ impl Figure for WindowPlotInput {
         target: Target,
     ) -> anyhow::Result<()> {
         root.fill(&WHITE).map_err(draw_err)?;
-        let (w, h) = self.size_px();
+        let (_, h) = self.size_px();
         let (title, rest) = root.split_vertically(TITLE_PX);
         if !self.map.is_empty() {
-            let style = text(28.0).pos(Pos::new(HPos::Center, VPos::Center));
-            let label = format!("Communication windows and meetings: {}", self.map);
-            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 28.0, VPos::Center);
-            title.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)?;
+            draw_title(
+                &title,
+                target,
+                &format!("Communication windows and meetings: {}", self.map),
+                28.0,
+            )?;
         }
         let (legend, rest) = rest.split_vertically(LEGEND_PX);
         let (body, footnote) = rest.split_vertically(h - TITLE_PX - LEGEND_PX - FOOTNOTE_PX);
@@ -165,16 +170,11 @@ impl Figure for WindowPlotInput {
             root.draw(&Text::new(group.label.as_str(), at, style)).map_err(draw_err)?;
         }
 
-        let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
         let notes = [
             "Bars: mean per trial, by how many of the window's robots pursued it (a pair: none / one / both;",
             "a meeting: none / some / all of the team). Label: the bar's total.",
         ];
-        for (i, note) in notes.iter().enumerate() {
-            let y = 16 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
-            footnote.draw(&Text::new(*note, (16, y), style.clone())).map_err(draw_err)?;
-        }
-        Ok(())
+        draw_notes(&footnote, target, &notes)
     }
 }
 

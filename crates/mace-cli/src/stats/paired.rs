@@ -37,8 +37,8 @@
 //!   divided by the same number (B's value is taken as the fixed scale, its own uncertainty
 //!   is not propagated), so steps and percent always agree in sign and verdict.
 //! - **Verdict at 95 %:** `faster` when the whole interval is below 0, `slower` when it is
-//!   above 0, otherwise (it contains 0, or cannot be computed from fewer than two pairs)
-//!   `no clear difference`.
+//!   above 0, otherwise (it contains 0, or cannot be computed: fewer than two pairs for the
+//!   mean, fewer than [`MIN_BOOTSTRAP_PAIRS`] for the worst 25 %) `no clear difference`.
 
 use super::worst25_count;
 use rand::{Rng as _, SeedableRng as _};
@@ -54,6 +54,12 @@ pub const SIGN_CONVENTION: &str = "change in finish time; negative = faster";
 pub const CONFIDENCE: f64 = 0.95;
 /// Number of bootstrap resamples for the worst-25 % interval.
 pub const BOOTSTRAP_RESAMPLES: usize = 10_000;
+/// The fewest pairs for which [`compare`] gives a worst-25 % interval (and so a verdict
+/// other than "no clear difference"). The bootstrap of a tail statistic needs a few
+/// seeds: with 2 pairs its interval is just the range of four resamples, and in the
+/// coverage simulation 95 % intervals covered the truth 87 % of the time at 4 pairs and
+/// 92 % at 8.
+pub const MIN_BOOTSTRAP_PAIRS: usize = 8;
 /// Seed of the bootstrap's ChaCha8 generator ("mace" in ASCII), the same for every
 /// comparison so results do not depend on the order in which comparisons are made.
 pub const BOOTSTRAP_SEED: u64 = 0x6d61_6365;
@@ -191,7 +197,17 @@ pub fn compare(a: &[(u64, f64)], b: &[(u64, f64)]) -> Option<PairedComparison> {
         worst25: Change::new(
             worst_a,
             worst_b,
-            bootstrap_worst25_interval(&xa, &xb, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE),
+            if pairs.len() >= MIN_BOOTSTRAP_PAIRS {
+                bootstrap_worst25_interval(
+                    &xa,
+                    &xb,
+                    BOOTSTRAP_RESAMPLES,
+                    BOOTSTRAP_SEED,
+                    CONFIDENCE,
+                )
+            } else {
+                (f64::NAN, f64::NAN)
+            },
         ),
     })
 }
@@ -343,15 +359,16 @@ mod tests {
         assert_eq!((c.wins, c.losses, c.ties), (2, 2, 0));
         assert!(close(c.mean.ci_steps.1, 18.374, 1e-3), "{:?}", c.mean);
         assert_eq!(c.mean.verdict, Verdict::NoClearDifference);
-        // A slower by a constant: zero spread, the interval is the point, above 0.
-        let slower = seeded(&[105.0, 105.0, 105.0]);
-        let base = seeded(&[100.0, 100.0, 100.0]);
+        // A slower by a constant on 8 seeds: zero spread, both intervals are the point,
+        // above 0.
+        let slower = seeded(&[105.0; 8]);
+        let base = seeded(&[100.0; 8]);
         let c = compare(&slower, &base).unwrap();
         assert_eq!(c.mean.ci_steps, (5.0, 5.0));
         assert_eq!((c.mean.verdict, c.worst25.verdict), (Verdict::Slower, Verdict::Slower));
         // A strategy against itself: every seed a tie, no difference.
         let c = compare(&base, &base).unwrap();
-        assert_eq!((c.ties, c.mean.verdict), (3, Verdict::NoClearDifference));
+        assert_eq!((c.ties, c.mean.verdict), (8, Verdict::NoClearDifference));
     }
 
     #[test]
@@ -391,13 +408,15 @@ mod tests {
         // expanded tail is Φ(−√2 · 12.706) ≈ 0, so the interval runs from the smallest to
         // the largest difference, −5 and +8 (each end holds about 2 500 of 10 000 draws).
         // The point estimate is 20 − 15 = +5; the interval spans 0.
-        let a = seeded(&[10.0, 20.0]);
-        let b = seeded(&[15.0, 12.0]);
-        let c = compare(&a, &b).unwrap();
+        let ci =
+            bootstrap_worst25_interval(&[10.0, 20.0], &[15.0, 12.0], 10_000, BOOTSTRAP_SEED, 0.95);
+        assert_eq!(ci, (-5.0, 8.0));
+        // `compare` gives the point estimate but no interval for so few pairs.
+        let c = compare(&seeded(&[10.0, 20.0]), &seeded(&[15.0, 12.0])).unwrap();
         assert_eq!(c.worst25.steps, 5.0);
-        assert_eq!(c.worst25.ci_steps, (-5.0, 8.0));
-        assert_eq!(c.worst25.verdict, Verdict::NoClearDifference);
         assert!(close(c.worst25.pct, 100.0 * 5.0 / 15.0, 1e-12));
+        assert!(c.worst25.ci_steps.0.is_nan());
+        assert_eq!(c.worst25.verdict, Verdict::NoClearDifference);
     }
 
     #[test]

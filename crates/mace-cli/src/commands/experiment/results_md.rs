@@ -777,17 +777,23 @@ mod tests {
     }
 
     fn report(windows: Option<&WindowData>) -> (String, Vec<MapStats>) {
-        report_of(records(), windows)
+        report_of(records(), windows, false)
     }
 
-    fn report_of(recs: Vec<TrialRecord>, windows: Option<&WindowData>) -> (String, Vec<MapStats>) {
+    /// The report of `recs` (seeds 0..3 of `maze`); with `paper`, the same statistics stand
+    /// in for the 20-seed table.
+    fn report_of(
+        recs: Vec<TrialRecord>,
+        windows: Option<&WindowData>,
+        paper: bool,
+    ) -> (String, Vec<MapStats>) {
         let refs: Vec<&TrialRecord> = recs.iter().collect();
         let stats = report::finish_stats(&["maze".into()], &Strategy::ALL, &refs);
         let m = manifest(4);
         let md = results_markdown(&ReportInputs {
             manifest: &m,
             stats: &stats,
-            stats20: None,
+            stats20: paper.then_some(stats.as_slice()),
             records: &refs,
             conn: &[],
             windows,
@@ -849,10 +855,13 @@ mod tests {
         let c = stats[0].comparison(Strategy::Mace, Strategy::Opportunistic).unwrap();
         assert_eq!(c.mean.verdict, Verdict::Faster);
         assert!(md.contains("MACE is faster than Opportunistic on the mean (-6.7%"), "{md}");
-        // The worst 25 % of 4 seeds is each strategy's slowest trial. MACE and Opportunistic
-        // rank the seeds alike, so every resample's difference is -10 or -5: faster.
-        assert_eq!(c.worst25.verdict, Verdict::Faster);
-        assert!(md.contains("is faster than it on the worst 25 % of starts (-4.0%"), "{md}");
+        // The worst 25 % of 4 seeds is each strategy's slowest trial: -4.0 %, but 4 pairs
+        // are too few for a bootstrap interval, so no verdict.
+        assert_eq!(c.worst25.verdict, Verdict::NoClearDifference);
+        assert!(
+            md.contains("shows no clear difference from it on the worst 25 % of starts (-4.0%, 95 % interval -)"),
+            "{md}"
+        );
         assert!(md.contains("- MACE against Opportunistic, mean: faster on maze; slower on none"));
         // Rendezvous is slower than MACE on every seed (+30 +10 +35 +20 steps).
         assert!(md.contains("MACE is faster than Rendezvous on the mean"), "{md}");
@@ -867,7 +876,7 @@ mod tests {
                 r.row.steps = 140;
             }
         }
-        let (md, stats) = report_of(recs, None);
+        let (md, stats) = report_of(recs, None, false);
         let c = stats[0].comparison(Strategy::Mace, Strategy::Opportunistic).unwrap();
         assert_eq!(c.mean.verdict, Verdict::NoClearDifference);
         assert!(
@@ -899,18 +908,7 @@ mod tests {
 
     #[test]
     fn the_paper_seeds_table_carries_the_papers_figure() {
-        let recs = records();
-        let refs: Vec<&TrialRecord> = recs.iter().collect();
-        let stats = report::finish_stats(&["maze".into()], &Strategy::ALL, &refs);
-        let m = manifest(4);
-        let md = results_markdown(&ReportInputs {
-            manifest: &m,
-            stats: &stats,
-            stats20: Some(&stats),
-            records: &refs,
-            conn: &[],
-            windows: None,
-        });
+        let (md, _) = report_of(records(), None, true);
         let row = md
             .lines()
             .filter(|l| l.starts_with("| maze | MACE | Opportunistic |"))
