@@ -1,25 +1,27 @@
-//! Time for mace: robots, the three strategies, the step loop, trials, seeded parallel
-//! batches, metrics and configuration.
+//! Time for mace: robots, the strategies, the step loop, trials, seeded parallel batches,
+//! metrics and configuration.
 //!
 //! A [`Trial`] owns the state of one run (robots, coverage counters, scratch buffers) and
-//! advances it with [`Trial::step`], whose documentation lists the phases of a step. The
-//! strategy is a closed [`Strategy`] enum; all three share default exploration
-//! (`explore.rs`). Nothing here reads files: maps and configs arrive parsed.
+//! advances it with [`Trial::step`], whose documentation lists the phases of a step. A
+//! [`Strategy`] names a registered strategy; its [`StrategyHooks`] are called at those
+//! phases with a [`TrialView`] of the trial (`strategy.rs` explains how to add one). Every
+//! strategy shares default exploration (`explore.rs`). Nothing here reads files: maps and
+//! configs arrive parsed.
 
 pub mod batch;
 pub mod config;
 mod exchange;
 mod explore;
 mod gain_cache;
-pub mod mace;
 pub mod metrics;
 pub mod observer;
 mod params;
 mod react;
-pub mod rendezvous;
 pub mod robot;
+mod strategies;
 pub mod strategy;
 pub mod trial;
+mod view;
 mod workspace;
 
 pub use batch::{BatchMap, TrialSpec, run_batch, trial_specs};
@@ -27,5 +29,6 @@ pub use config::SimConfig;
 pub use exchange::Links;
 pub use metrics::{CommStats, StepRecord, TrialResult};
 pub use observer::{Event, StepObserver};
-pub use strategy::Strategy;
+pub use strategy::{Strategy, StrategyHooks, StrategyInfo};
 pub use trial::{SimError, Trial, start_cell};
+pub use view::{Contact, Route, TrialView};

@@ -1,33 +1,180 @@
-//! The three exploration strategies as a closed enum: adding one breaks the build wherever
-//! it must be handled (the step loop's `match`es in `trial.rs`, `mace.rs`, `rendezvous.rs`).
+//! Strategies: the [`StrategyHooks`] trait a strategy implements, the [`Strategy`] handle
+//! that names one, and the registry of every strategy this build knows.
+//!
+//! A strategy is one file under `strategies/` holding a [`StrategyInfo`] and one line in the
+//! registry list of `strategies/mod.rs` (the guide in `docs/strategies.md`, below, shows a
+//! whole one). Its hooks see the trial only through a [`TrialView`]: the robots, the links,
+//! the step, the config and the planning helpers, never the true map, the coverage counters
+//! or the trial's own bookkeeping. A program may also [`Strategy::register`] a strategy of
+//! its own at run time; the command line accepts every registered name.
+//!
+//! [`Strategy`] is a small `Copy` handle (the strategy's index in the registry), ordered by
+//! registry position, which is also report order. [`Strategy::ALL`] is the paper's three.
+#![doc = include_str!("../../../docs/strategies.md")]
 
-use serde::{Deserialize, Serialize};
+use crate::config::SimConfig;
+use crate::robot::Target;
+use crate::view::{Contact, Route, TrialView};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
 use std::str::FromStr;
+use std::sync::RwLock;
 
-/// How a team coordinates communication. All three share default exploration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Strategy {
-    /// Communication windows, orienteering detours, waiting, mandatory rendezvous.
-    Mace,
-    /// Whole-team meetings at the frontier centre of mass, every `Δc` steps of exploration.
-    Rendezvous,
-    /// Default exploration only; exchange whenever in communication.
-    Opportunistic,
+/// What a strategy does at each phase of a step ([`crate::Trial::step`] lists the phases).
+/// Every hook has a default, so a strategy implements only the ones it changes; with none at
+/// all it is Opportunistic (default exploration, exchange whenever in communication).
+///
+/// A hook sees the trial through a [`TrialView`]. Hooks are called in robot order and
+/// subteam order, so a strategy that decides from the view alone stays deterministic.
+pub trait StrategyHooks: Send {
+    /// Phase 3, before subteam `group` (ascending ids, at least two robots) reacts to its
+    /// exchange: whether it must re-auction its regions although its map did not change by
+    /// more than `Δm` (Rendezvous does for its meeting).
+    fn wants_regions(&mut self, _view: &TrialView<'_, '_>, _group: &[usize]) -> bool {
+        false
+    }
+
+    /// Phase 3: subteam `group` exchanged maps and plans, and re-auctioned its regions when
+    /// `contact.regions_updated` (the regions and fused frontiers are then in the view's
+    /// workspace).
+    fn on_contact(&mut self, _view: &mut TrialView<'_, '_>, _group: &[usize], _contact: Contact) {}
+
+    /// Phase 4, after every subteam reacted: schedules that passed without contact.
+    fn after_contacts(&mut self, _view: &mut TrialView<'_, '_>) {}
+
+    /// Phase 5, for each robot in id order, before it plans (a receded frontier target has
+    /// been tracked already): end waits, interrupt targets. A robot that still has a target
+    /// or waits afterwards does not plan this step.
+    fn before_plan(&mut self, _view: &mut TrialView<'_, '_>, _robot: usize) {}
+
+    /// Phase 5: robot `robot` has no target and does not wait: its next target, as a
+    /// [`Route`] made by the view (`None`: it stands still this step).
+    fn plan(&mut self, view: &mut TrialView<'_, '_>, robot: usize) -> Option<Route> {
+        view.explore(robot)
+    }
+
+    /// Phase 6: robot `robot` reached `target`. The target is cleared after this hook.
+    fn on_arrival(&mut self, _view: &mut TrialView<'_, '_>, _robot: usize, _target: Target) {}
+
+    /// Phase 8, after moving and sensing, before coverage is recorded.
+    fn end_of_step(&mut self, _view: &mut TrialView<'_, '_>) {}
 }
 
+/// A registered strategy: its names, and how a trial builds its hooks.
+#[derive(Debug, Clone, Copy)]
+pub struct StrategyInfo {
+    /// Lower-case name used on the command line and in files (`mace`).
+    pub name: &'static str,
+    /// Label in tables and figures (`MACE`).
+    pub label: &'static str,
+    /// One line saying what it does (shown by `mace run --help`).
+    pub description: &'static str,
+    /// The hooks for one trial with `config` (they may keep per-trial state).
+    pub build: fn(config: &SimConfig) -> Box<dyn StrategyHooks>,
+}
+
+/// Strategies registered at run time with [`Strategy::register`], after the built-in ones.
+static EXTRA: RwLock<Vec<&'static StrategyInfo>> = RwLock::new(Vec::new());
+
+fn extra() -> std::sync::RwLockReadGuard<'static, Vec<&'static StrategyInfo>> {
+    // The list only grows by whole entries, so a panic elsewhere cannot leave it torn.
+    EXTRA.read().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// A strategy: a handle on a registered [`StrategyInfo`]. `Copy`, compared and ordered by
+/// registry position (the built-in strategies first, in report order), written and read as
+/// its name.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Strategy(u16);
+
+#[allow(non_upper_case_globals)]
 impl Strategy {
-    /// Every strategy, in report order.
+    /// MACE: communication windows, orienteering detours, waiting, mandatory rendezvous.
+    pub const Mace: Strategy = Strategy(0);
+    /// Whole-team meetings at the frontier centre of mass, every `Δc` steps of exploration.
+    pub const Rendezvous: Strategy = Strategy(1);
+    /// Default exploration only; exchange whenever in communication.
+    pub const Opportunistic: Strategy = Strategy(2);
+
+    /// The paper's three strategies, in report order (what `--strategy all` runs).
     pub const ALL: [Strategy; 3] = [Strategy::Mace, Strategy::Rendezvous, Strategy::Opportunistic];
+
+    /// Every registered strategy, in registry order: the built-in ones, then those
+    /// registered at run time.
+    pub fn registered() -> Vec<Strategy> {
+        let n = crate::strategies::BUILTIN.len() + extra().len();
+        (0..n as u16).map(Strategy).collect()
+    }
+
+    /// The registered strategy called `name` (case-insensitive, surrounding space ignored).
+    pub fn by_name(name: &str) -> Option<Strategy> {
+        let name = name.trim();
+        let builtin = crate::strategies::BUILTIN;
+        let found = builtin.iter().position(|i| i.name.eq_ignore_ascii_case(name)).or_else(|| {
+            extra()
+                .iter()
+                .position(|i| i.name.eq_ignore_ascii_case(name))
+                .map(|k| builtin.len() + k)
+        });
+        found.map(|k| Strategy(k as u16))
+    }
+
+    /// Registers a strategy defined outside this crate and returns its handle. Registering
+    /// the same `info` again returns the same handle.
+    ///
+    /// # Errors
+    /// When another strategy already has the name, or the name is not a lower-case word
+    /// (`[a-z0-9_-]+`, as used in file names and on the command line).
+    pub fn register(info: &'static StrategyInfo) -> Result<Strategy, RegisterError> {
+        let valid = !info.name.is_empty()
+            && info
+                .name
+                .bytes()
+                .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_');
+        if !valid || info.name == "all" {
+            return Err(RegisterError::BadName(info.name.to_string()));
+        }
+        let mut list = EXTRA.write().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let builtin = crate::strategies::BUILTIN;
+        if let Some(k) = list.iter().position(|i| std::ptr::eq(*i, info)) {
+            return Ok(Strategy((builtin.len() + k) as u16));
+        }
+        if builtin.iter().chain(list.iter()).any(|i| i.name == info.name) {
+            return Err(RegisterError::Taken(info.name.to_string()));
+        }
+        list.push(info);
+        Ok(Strategy((builtin.len() + list.len() - 1) as u16))
+    }
+
+    /// Its registry entry.
+    pub fn info(self) -> &'static StrategyInfo {
+        let builtin = crate::strategies::BUILTIN;
+        let k = usize::from(self.0);
+        match builtin.get(k) {
+            Some(info) => info,
+            // Handles are only made for registered entries, and entries are never removed.
+            None => extra()[k - builtin.len()],
+        }
+    }
 
     /// The lower-case name used on the command line and in files.
     pub fn name(self) -> &'static str {
-        match self {
-            Strategy::Mace => "mace",
-            Strategy::Rendezvous => "rendezvous",
-            Strategy::Opportunistic => "opportunistic",
-        }
+        self.info().name
+    }
+
+    /// The label in tables and figures ("MACE", "Rendezvous", "Opportunistic").
+    pub fn label(self) -> &'static str {
+        self.info().label
+    }
+
+    /// One line saying what it does.
+    pub fn description(self) -> &'static str {
+        self.info().description
+    }
+
+    /// The hooks of one trial of this strategy.
+    pub fn build(self, config: &SimConfig) -> Box<dyn StrategyHooks> {
+        (self.info().build)(config)
     }
 }
 
@@ -37,21 +184,57 @@ impl fmt::Display for Strategy {
     }
 }
 
+impl fmt::Debug for Strategy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Strategy({})", self.name())
+    }
+}
+
+/// The registered names, comma-separated (for messages).
+pub fn registered_names() -> String {
+    Strategy::registered().iter().map(|s| s.name()).collect::<Vec<_>>().join(", ")
+}
+
 /// An unknown strategy name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown strategy `{0}` (expected mace, rendezvous or opportunistic)")]
-pub struct UnknownStrategy(pub String);
+#[error("unknown strategy `{name}` (registered: {known})")]
+pub struct UnknownStrategy {
+    /// The name given.
+    pub name: String,
+    /// The registered names when it was looked up.
+    pub known: String,
+}
+
+/// Why [`Strategy::register`] refused a strategy.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum RegisterError {
+    /// Another registered strategy has this name.
+    #[error("a strategy named `{0}` is already registered")]
+    Taken(String),
+    /// The name is empty, `all`, or not lower-case letters, digits, `-` and `_`.
+    #[error("`{0}` is not a strategy name (lower-case letters, digits, `-`, `_`; not `all`)")]
+    BadName(String),
+}
 
 impl FromStr for Strategy {
     type Err = UnknownStrategy;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "mace" => Ok(Strategy::Mace),
-            "rendezvous" => Ok(Strategy::Rendezvous),
-            "opportunistic" => Ok(Strategy::Opportunistic),
-            _ => Err(UnknownStrategy(s.to_string())),
-        }
+        Strategy::by_name(s)
+            .ok_or_else(|| UnknownStrategy { name: s.to_string(), known: registered_names() })
+    }
+}
+
+impl Serialize for Strategy {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for Strategy {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        name.parse().map_err(serde::de::Error::custom)
     }
 }
 
@@ -61,9 +244,57 @@ mod tests {
 
     #[test]
     fn names_round_trip() {
-        for s in Strategy::ALL {
+        for s in Strategy::registered() {
             assert_eq!(s.name().parse::<Strategy>().unwrap(), s);
+            assert_eq!(format!("{s}"), s.name());
         }
-        assert!("nope".parse::<Strategy>().is_err());
+        assert_eq!(" MACE ".parse::<Strategy>().unwrap(), Strategy::Mace);
+        let e = "nope".parse::<Strategy>().unwrap_err();
+        assert!(e.to_string().contains("mace, rendezvous, opportunistic"), "{e}");
+    }
+
+    #[test]
+    fn the_paper_three_come_first_in_report_order() {
+        let names: Vec<&str> = Strategy::ALL.iter().map(|s| s.name()).collect();
+        assert_eq!(names, ["mace", "rendezvous", "opportunistic"]);
+        let labels: Vec<&str> = Strategy::ALL.iter().map(|s| s.label()).collect();
+        assert_eq!(labels, ["MACE", "Rendezvous", "Opportunistic"]);
+        assert_eq!(Strategy::registered()[..3], Strategy::ALL);
+        assert!(
+            Strategy::Mace < Strategy::Rendezvous && Strategy::Rendezvous < Strategy::Opportunistic
+        );
+        assert!(Strategy::registered().iter().all(|s| !s.description().is_empty()));
+    }
+
+    #[test]
+    fn serde_uses_the_name() {
+        let yaml = serde_yaml::to_string(&vec![Strategy::Mace, Strategy::Opportunistic]).unwrap();
+        assert_eq!(yaml, "- mace\n- opportunistic\n");
+        let back: Vec<Strategy> = serde_yaml::from_str(&yaml).unwrap();
+        assert_eq!(back, [Strategy::Mace, Strategy::Opportunistic]);
+        assert!(serde_yaml::from_str::<Strategy>("greedy").is_err());
+    }
+
+    #[test]
+    fn registering_checks_names() {
+        fn build(_: &SimConfig) -> Box<dyn StrategyHooks> {
+            struct Idle;
+            impl StrategyHooks for Idle {}
+            Box::new(Idle)
+        }
+        static TAKEN: StrategyInfo =
+            StrategyInfo { name: "mace", label: "x", description: "x", build };
+        static BAD: StrategyInfo =
+            StrategyInfo { name: "Has Space", label: "x", description: "x", build };
+        static OK: StrategyInfo =
+            StrategyInfo { name: "unit-test-idle", label: "Idle", description: "x", build };
+        assert_eq!(Strategy::register(&TAKEN), Err(RegisterError::Taken("mace".into())));
+        assert!(matches!(Strategy::register(&BAD), Err(RegisterError::BadName(_))));
+        let s = Strategy::register(&OK).unwrap();
+        assert_eq!(Strategy::register(&OK), Ok(s), "registering again is harmless");
+        assert_eq!(s.label(), "Idle");
+        assert_eq!("unit-test-idle".parse::<Strategy>(), Ok(s));
+        assert!(s > Strategy::Opportunistic);
+        assert!(Strategy::registered().contains(&s));
     }
 }

@@ -6,10 +6,11 @@ use crate::exchange::{Links, exchange};
 use crate::metrics::{CommStats, Coverage, StepRecord, TrialResult, largest_component};
 use crate::observer::{Event, StepObserver};
 use crate::params::Params;
+use crate::react;
 use crate::robot::{Robot, Target, TargetKind};
-use crate::strategy::Strategy;
+use crate::strategy::{Strategy, StrategyHooks};
+use crate::view::TrialView;
 use crate::workspace::Workspace;
-use crate::{explore, mace, react, rendezvous};
 use mace_core::grid::{Belief, Cell, TruthGrid};
 use mace_core::paths::astar;
 use mace_core::sensing::sense;
@@ -47,26 +48,37 @@ pub fn start_cell_in(truth: &TruthGrid, component: &[u32], seed: u64) -> Option<
     Some(truth.geometry().cell(component[k] as usize))
 }
 
-/// The state of a running trial.
-#[derive(Debug)]
+/// The state of a running trial. Its strategy's hooks see it through a [`TrialView`].
 pub struct Trial<'a> {
-    pub(crate) truth: &'a TruthGrid,
-    pub(crate) p: Params<'a>,
-    pub(crate) strategy: Strategy,
+    truth: &'a TruthGrid,
+    p: Params<'a>,
+    strategy: Strategy,
+    hooks: Box<dyn StrategyHooks>,
     map_name: String,
     seed: u64,
     start: Cell,
-    pub(crate) t: u64,
-    pub(crate) robots: Vec<Robot>,
-    pub(crate) coverage: Coverage,
-    pub(crate) links: Links,
-    pub(crate) comm: CommStats,
-    pub(crate) ws: Workspace,
-    pub(crate) events: Vec<Event>,
+    t: u64,
+    robots: Vec<Robot>,
+    coverage: Coverage,
+    links: Links,
+    comm: CommStats,
+    ws: Workspace,
+    events: Vec<Event>,
     progress: Vec<StepRecord>,
     planner_s: f64,
     started: Instant,
     finished: bool,
+}
+
+impl std::fmt::Debug for Trial<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Trial")
+            .field("map", &self.map_name)
+            .field("strategy", &self.strategy)
+            .field("seed", &self.seed)
+            .field("step", &self.t)
+            .finish_non_exhaustive()
+    }
 }
 
 impl<'a> Trial<'a> {
@@ -93,6 +105,7 @@ impl<'a> Trial<'a> {
         let mut trial = Trial {
             truth,
             strategy,
+            hooks: strategy.build(cfg),
             map_name: map_name.to_string(),
             seed,
             start,
@@ -169,25 +182,29 @@ impl<'a> Trial<'a> {
         result
     }
 
-    /// One step of the whole team. The phases, in order:
+    /// One step of the whole team. The phases, in order, with the strategy hook
+    /// ([`StrategyHooks`]) each calls:
     ///
     /// 1. **Links**: who is in communication (on true positions and the true map), subteams
     ///    (components of the link graph, or direct links only without `multi_hop`).
     /// 2. **Exchange**: each subteam fuses maps (occupied > free > unknown, only the cells
     ///    new to the receiver) and merges plans (newest timestamp wins).
-    /// 3. **React**: a subteam whose fused map changed by more than `Δm` since its last
-    ///    region update re-auctions regions (Algorithm 2); MACE pairs in contact close their
-    ///    open windows and, on a changed map, get a new window `t + Δc` and corridor
-    ///    (Algorithm 3); a full Rendezvous team holds its meeting and schedules the next.
-    /// 4. **Windows**: MACE windows that passed without contact are missed and rescheduled;
-    ///    Rendezvous meetings that timed out are rescheduled.
-    /// 5. **Plan**: robots without a target pick one through their strategy (MACE:
-    ///    orienteering detour when a window is near; Rendezvous: leave for the meeting just
-    ///    in time; otherwise default exploration). Frontier targets that receded are
-    ///    tracked.
-    /// 6. **Move**: each robot drives `speed` along its path (remainders carry over).
+    /// 3. **React** (`wants_regions`, `on_contact`): a subteam whose fused map changed by
+    ///    more than `Δm` since its last region update, or whose strategy asks for it,
+    ///    re-auctions regions (Algorithm 2); then the strategy reacts (MACE pairs in contact
+    ///    close their open windows and, on a changed map, get a new window `t + Δc` and
+    ///    corridor, Algorithm 3; a full Rendezvous team holds its meeting and schedules the
+    ///    next).
+    /// 4. **Windows** (`after_contacts`): MACE windows that passed without contact are
+    ///    missed and rescheduled; Rendezvous meetings that timed out are rescheduled.
+    /// 5. **Plan** (`before_plan`, `plan`): frontier targets that receded are tracked; robots
+    ///    without a target pick one through their strategy (MACE: orienteering detour when a
+    ///    window is near; Rendezvous: leave for the meeting just in time; otherwise default
+    ///    exploration).
+    /// 6. **Move** (`on_arrival`): each robot drives `speed` along its path (remainders
+    ///    carry over).
     /// 7. **Sense**: each robot updates its belief with the LiDAR at its new position.
-    /// 8. **Record**: coverage, the step counter, observer callbacks.
+    /// 8. **Record** (`end_of_step`): coverage, the step counter, observer callbacks.
     pub fn step(&mut self, observer: &mut impl StepObserver) {
         self.events.clear();
         self.update_links();
@@ -199,17 +216,20 @@ impl<'a> Trial<'a> {
             }
             self.events.push(Event::Exchange { members, changed });
         }
-        react::react(self);
-        match self.strategy {
-            Strategy::Mace => mace::close_windows(self),
-            Strategy::Rendezvous => rendezvous::check_timeouts(self),
-            Strategy::Opportunistic => {}
+        {
+            let (hooks, mut view) = self.split();
+            react::react(hooks, &mut view);
+            hooks.after_contacts(&mut view);
         }
         let t0 = Instant::now();
         self.plan_all();
         self.planner_s += t0.elapsed().as_secs_f64();
         self.move_all();
         self.sense_all();
+        {
+            let (hooks, mut view) = self.split();
+            hooks.end_of_step(&mut view);
+        }
         self.t += 1;
         self.progress.push(StepRecord {
             step: self.t,
@@ -261,49 +281,42 @@ impl<'a> Trial<'a> {
         }
     }
 
+    /// The strategy's hooks and the view they work on, borrowed apart.
+    pub(crate) fn split(&mut self) -> (&mut dyn StrategyHooks, TrialView<'_, 'a>) {
+        let view = TrialView {
+            t: self.t,
+            p: &self.p,
+            robots: &mut self.robots,
+            links: &self.links,
+            ws: &mut self.ws,
+            events: &mut self.events,
+            comm: &mut self.comm,
+        };
+        (&mut *self.hooks, view)
+    }
+
     fn plan_all(&mut self) {
         for i in 0..self.robots.len() {
             self.track_target(i);
-            match self.strategy {
-                Strategy::Mace => mace::before_plan(self, i),
-                Strategy::Rendezvous => rendezvous::before_plan(self, i),
-                Strategy::Opportunistic => {}
-            }
-            let r = &self.robots[i];
+            let (hooks, mut view) = self.split();
+            hooks.before_plan(&mut view, i);
+            let r = &view.robots[i];
             if r.target.is_some() || r.wait.is_some() {
                 continue;
             }
-            let planned = match self.strategy {
-                Strategy::Mace => mace::plan(self, i),
-                Strategy::Rendezvous => rendezvous::plan(self, i),
-                Strategy::Opportunistic => self.plan_default(i),
-            };
+            let planned = hooks.plan(&mut view, i);
             let r = &mut self.robots[i];
             r.stats.plans += 1;
-            if let Some(target) = planned {
-                r.set_target(target, &self.ws.path);
+            if let Some(route) = planned {
+                let target = route.target();
+                let path = &self.ws.path;
+                debug_assert!(
+                    path.first().is_some_and(|&c| c == r.pos) && path.last() == Some(&target.cell),
+                    "robot {i}: a route's path must be the view's last one ({target:?})"
+                );
+                r.set_target(target, path);
             }
         }
-    }
-
-    /// Default exploration for robot `i`: `Some(target)` with its path in `ws.path`, or
-    /// `None` when it has no reachable frontier (it is then done until it learns more).
-    pub(crate) fn plan_default(&mut self, i: usize) -> Option<Target> {
-        let t = self.t;
-        let r = &mut self.robots[i];
-        if r.done {
-            return None;
-        }
-        let target = if explore::prepare(r, &self.p, &mut self.ws, t) {
-            explore::pick_frontier(r, &mut self.ws, t)
-        } else {
-            None
-        };
-        if target.is_none() {
-            r.done = true;
-            self.events.push(Event::RobotDone { robot: i });
-        }
-        target
     }
 
     /// A frontier target whose cell stopped being a frontier cell moves to the nearest
@@ -398,7 +411,9 @@ impl<'a> Trial<'a> {
             let target = r.target.expect("checked above");
             if r.pos == target.cell {
                 r.carry_cells = 0.0;
-                arrive(r, target, t, self.p.cfg);
+                let (hooks, mut view) = self.split();
+                hooks.on_arrival(&mut view, i, target);
+                self.robots[i].clear_target();
             } else if r.path_next >= r.path.len() {
                 // The path ended short of the target: no progress is possible.
                 r.blacklist.push((target.cell, t + self.p.cfg.frontier.blacklist_steps));
@@ -430,21 +445,6 @@ impl<'a> Trial<'a> {
             progress: self.progress.clone(),
             planner_s: self.planner_s,
             wall_s: self.started.elapsed().as_secs_f64(),
-        }
-    }
-}
-
-/// What reaching a target means for each kind of target.
-fn arrive(r: &mut Robot, target: Target, t: u64, cfg: &SimConfig) {
-    match target.kind {
-        TargetKind::Frontier | TargetKind::Detour { .. } => r.clear_target(),
-        TargetKind::CommPoint { teammate } => {
-            mace::start_waiting(r, teammate, t, cfg);
-            r.clear_target();
-        }
-        TargetKind::Meeting => {
-            rendezvous::start_waiting(r, t, cfg);
-            r.clear_target();
         }
     }
 }

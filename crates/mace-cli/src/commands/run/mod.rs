@@ -54,8 +54,8 @@ pub struct Args {
     /// Seeds per map and strategy: `seed_base .. seed_base + N` [default: 20].
     #[arg(long, value_name = "N")]
     pub seeds: Option<u64>,
-    /// Strategies, comma-separated (mace, rendezvous, opportunistic) or `all` [default: all].
-    #[arg(long, value_name = "LIST")]
+    /// Strategies, comma-separated, or `all` (the paper's three) [default: all].
+    #[arg(long, value_name = "LIST", long_help = strategy_help())]
     pub strategy: Option<String>,
     /// Config for every map (YAML, see docs/config.md) [default: the shipped map's own
     /// config, or the defaults scaled to the map's size].
@@ -97,7 +97,7 @@ pub struct PlanMap {
 pub struct RunPlan {
     /// The maps, in canonical order.
     pub maps: Vec<PlanMap>,
-    /// The strategies, in canonical order ([`Strategy::ALL`] order).
+    /// The strategies, in canonical order (registry order).
     pub strategies: Vec<Strategy>,
     /// First seed.
     pub seed_base: u64,
@@ -162,8 +162,22 @@ impl RunPlan {
     }
 }
 
-/// Parses `--strategy`: a comma-separated list or `all`, returned deduplicated in
-/// [`Strategy::ALL`] order (the canonical order, however the list was typed).
+/// `--strategy`'s long help: every registered strategy with its description.
+fn strategy_help() -> String {
+    let mut help = String::from(
+        "Strategies, comma-separated: any registered name below, or `all` for the paper's \
+         three (mace, rendezvous, opportunistic) [default: all]. Trials and reports follow \
+         the order below, however the list is typed.\n",
+    );
+    for s in Strategy::registered() {
+        help.push_str(&format!("\n  {:<15} {}", s.name(), s.description()));
+    }
+    help
+}
+
+/// Parses `--strategy`: a comma-separated list of registered names, or `all` (the paper's
+/// three, [`Strategy::ALL`]), returned deduplicated in registry order (the canonical order,
+/// however the list was typed).
 ///
 /// # Errors
 /// Bad input for an unknown name or an empty list.
@@ -178,7 +192,9 @@ pub fn parse_strategies(list: &str) -> anyhow::Result<Vec<Strategy>> {
     if picked.is_empty() {
         return Err(bad_input("--strategy: empty list (give names or `all`)"));
     }
-    Ok(Strategy::ALL.into_iter().filter(|s| picked.contains(s)).collect())
+    picked.sort_unstable();
+    picked.dedup();
+    Ok(picked)
 }
 
 /// Parses `--shard`.

@@ -16,7 +16,7 @@ use crate::mcap_log::{
 };
 use anyhow::Context as _;
 use mace_core::{Cell, GridGeometry};
-use mace_sim::{Event, StepObserver, Strategy, Trial, TrialResult};
+use mace_sim::{Event, StepObserver, Trial, TrialResult};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -310,8 +310,9 @@ pub fn scene_frame(trial: &Trial<'_>, detail: LogDetail) -> SceneFrame {
         .filter(|&(a, b)| links.linked(a, b))
         .collect();
     let mut corridors = Vec::new();
-    if full && trial.strategy() == Strategy::Mace {
-        // Both robots of a pair hold the same schedule; the lower id's copy is drawn.
+    if full {
+        // Only MACE-family strategies schedule corridors. Both robots of a pair hold the same
+        // schedule; the lower id's copy is drawn.
         for a in 0..n {
             for b in a + 1..n {
                 let corridor = &trial.robots()[a].windows[b].corridor;

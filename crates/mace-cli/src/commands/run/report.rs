@@ -34,11 +34,7 @@ pub const AGGREGATE_HEADER: [&str; 13] = [
 
 /// The label of a strategy in tables and figures.
 pub fn label(s: Strategy) -> &'static str {
-    match s {
-        Strategy::Mace => "MACE",
-        Strategy::Rendezvous => "Rendezvous",
-        Strategy::Opportunistic => "Opportunistic",
-    }
+    s.label()
 }
 
 /// Finish statistics of one map.

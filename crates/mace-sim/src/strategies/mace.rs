@@ -22,7 +22,8 @@ use crate::config::SimConfig;
 use crate::explore;
 use crate::observer::Event;
 use crate::robot::{Robot, Target, TargetKind, Wait};
-use crate::trial::Trial;
+use crate::strategy::{StrategyHooks, StrategyInfo};
+use crate::view::{Contact, Route, TrialView};
 use crate::workspace::Workspace;
 use mace_core::corridor::{
     CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points,
@@ -30,6 +31,42 @@ use mace_core::corridor::{
 use mace_core::grid::{Belief, Cell};
 use mace_core::orienteering::{RouteKind, SolveOptions, VopInstance};
 use mace_core::planning_graph::PlanningGraph;
+
+/// The registry entry.
+pub(crate) const INFO: StrategyInfo = StrategyInfo {
+    name: "mace",
+    label: "MACE",
+    description: "communication windows, orienteering detours, waiting, mandatory rendezvous \
+                  (the paper's MACE)",
+    build: |_| Box::new(Mace),
+};
+
+/// MACE's hooks. All its state is the robots' own (`Robot::windows`, `Robot::wait`).
+struct Mace;
+
+impl StrategyHooks for Mace {
+    fn on_contact(&mut self, v: &mut TrialView<'_, '_>, group: &[usize], contact: Contact) {
+        on_contact(v, group, contact.map_changed);
+    }
+
+    fn after_contacts(&mut self, v: &mut TrialView<'_, '_>) {
+        close_windows(v);
+    }
+
+    fn before_plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) {
+        before_plan(v, i);
+    }
+
+    fn plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
+        plan(v, i)
+    }
+
+    fn on_arrival(&mut self, v: &mut TrialView<'_, '_>, i: usize, target: Target) {
+        if let TargetKind::CommPoint { teammate } = target.kind {
+            start_waiting(&mut v.robots[i], teammate, v.p.cfg);
+        }
+    }
+}
 
 /// Index of the pair `(a, b)` among all pairs of an `n`-robot team, in `(0,1), (0,2), …`
 /// order: the pair's mandatory-rendezvous offset.
@@ -65,24 +102,24 @@ fn release(r: &mut Robot, j: usize) {
 }
 
 /// Phase 3 for MACE: subteam `group` is in contact at step `t`.
-pub(crate) fn on_contact(trial: &mut Trial<'_>, group: &[usize], map_changed: bool) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
+fn on_contact(v: &mut TrialView<'_, '_>, group: &[usize], map_changed: bool) {
+    let t = v.t;
+    let cfg = v.p.cfg;
     for (ia, &a) in group.iter().enumerate() {
         for &b in &group[ia + 1..] {
-            let w = &trial.robots[a].windows[b];
+            let w = &v.robots[a].windows[b];
             let open = t + cfg.windows.lookahead_steps >= w.t_c;
             if open {
-                trial.comm.windows_scheduled += 1;
-                trial.comm.windows_successful += 1;
-                trial.events.push(Event::WindowSuccess { a, b });
+                v.comm.windows_scheduled += 1;
+                v.comm.windows_successful += 1;
+                v.events.push(Event::WindowSuccess { a, b });
             }
             if open || map_changed {
                 for (me, other) in [(a, b), (b, a)] {
-                    let r = &mut trial.robots[me];
+                    let r = &mut v.robots[me];
                     let w = &mut r.windows[other];
                     if open && (w.reached || w.pursued) {
-                        trial.comm.windows_attended += 1;
+                        v.comm.windows_attended += 1;
                         r.stats.windows_attended += 1;
                     }
                     w.t_c = t + cfg.windows.interval_steps;
@@ -95,41 +132,41 @@ pub(crate) fn on_contact(trial: &mut Trial<'_>, group: &[usize], map_changed: bo
         }
     }
     if map_changed {
-        update_corridors(trial, group);
+        update_corridors(v, group);
     }
 }
 
 /// `updateCommPoints` (Algorithm 3) for every pair of `group`, on the leader's fused belief,
 /// after `react::update_regions` left the subteam's regions in the workspace.
-fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
+fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
+    let t = v.t;
+    let cfg = v.p.cfg;
     let leader = group[0];
-    let n = trial.robots.len();
-    let belief = &trial.robots[leader].belief;
+    let n = v.robots.len();
+    let belief = &v.robots[leader].belief;
     let geom = *belief.geometry();
     let free = |i: usize| belief.at(i) == Belief::Free;
     let blocked = |c: Cell| belief.get(c) != Some(Belief::Free);
     // clusterAcrossTeam over the current regions, anchored at each robot's claimed region.
-    let regions: Vec<WeightedPoint> = trial
+    let regions: Vec<WeightedPoint> = v
         .ws
         .regions
         .iter()
         .map(|r| WeightedPoint { point: r.point, weight: f64::from(r.weight) })
         .collect();
-    let plans = &trial.robots[leader].plans;
+    let plans = &v.robots[leader].plans;
     let anchors: Vec<Option<Cell>> = (0..n).map(|k| plans.get(k).and_then(|p| p.region)).collect();
     let fallback: Vec<Cell> = (0..n)
         .map(|k| {
             if group.contains(&k) {
-                trial.robots[k].pos
+                v.robots[k].pos
             } else {
-                plans.get(k).and_then(|p| p.frontier).unwrap_or(trial.robots[leader].pos)
+                plans.get(k).and_then(|p| p.frontier).unwrap_or(v.robots[leader].pos)
             }
         })
         .collect();
     let centroids = cluster_across_team(&regions, &anchors, &fallback);
-    let graph = PlanningGraph::build(&geom, free, trial.p.spacing_cells);
+    let graph = PlanningGraph::build(&geom, free, v.p.spacing_cells);
     let labels = graph.component_labels();
     // One memo for all pairs: their wavefronts cross largely the same vertices.
     let mut memo = CommNeighbourMemo::for_graph(&graph);
@@ -138,7 +175,7 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
         for &b in &group[ia + 1..] {
             // Snap both centroids into the part of G_move the pair can reach (the component
             // nearest robot `a`, which stands in the same subteam as `b`).
-            let pos_a = trial.robots[a].pos;
+            let pos_a = v.robots[a].pos;
             let home = graph
                 .nearest_vertex([f64::from(pos_a.x), f64::from(pos_a.y)])
                 .map(|v| labels[v as usize]);
@@ -151,7 +188,7 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
                     &blocked,
                     va,
                     vb,
-                    &mut trial.ws.corridor,
+                    &mut v.ws.corridor,
                     &mut memo,
                 )
                 .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
@@ -168,50 +205,50 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
                 ),
                 // No communication edge between the two areas: a directly linked pair meets
                 // where it stands now; a pair linked only through relays keeps its corridor.
-                None if trial.links.linked(a, b) => corridor_cells(
+                None if v.links.linked(a, b) => corridor_cells(
                     pos_a,
-                    trial.robots[b].pos,
+                    v.robots[b].pos,
                     &cfg.comm,
                     geom.resolution_m(),
                     &blocked,
                     cfg.windows.corridor_max_cells,
                 ),
-                None => trial.robots[a].windows[b].corridor.clone(),
+                None => v.robots[a].windows[b].corridor.clone(),
             };
             results.push((a, b, corridor));
         }
     }
     for (a, b, corridor) in results {
-        trial.events.push(Event::WindowScheduled {
+        v.events.push(Event::WindowScheduled {
             a,
             b,
             t_c: t + cfg.windows.interval_steps,
             corridor_cells: corridor.len(),
         });
-        trial.robots[b].windows[a].corridor.clone_from(&corridor);
-        trial.robots[a].windows[b].corridor = corridor;
+        v.robots[b].windows[a].corridor.clone_from(&corridor);
+        v.robots[a].windows[b].corridor = corridor;
     }
 }
 
 /// Phase 4 for MACE: windows that passed without contact are missed. Both robots of a pair
 /// apply the same rule to the same values; events are counted once per pair.
-pub(crate) fn close_windows(trial: &mut Trial<'_>) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    let n = trial.robots.len();
+fn close_windows(v: &mut TrialView<'_, '_>) {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let n = v.robots.len();
     for i in 0..n {
         for j in 0..n {
-            if i == j || trial.links.connected(i, j) {
+            if i == j || v.links.connected(i, j) {
                 continue;
             }
-            let g = grace(&trial.robots[i], j, cfg);
-            let r = &mut trial.robots[i];
+            let g = grace(&v.robots[i], j, cfg);
+            let r = &mut v.robots[i];
             let w = &mut r.windows[j];
             if t <= w.t_c + g {
                 continue;
             }
             if w.reached {
-                trial.comm.windows_attended += 1;
+                v.comm.windows_attended += 1;
                 r.stats.windows_attended += 1;
             }
             w.missed += 1;
@@ -224,12 +261,12 @@ pub(crate) fn close_windows(trial: &mut Trial<'_>) {
             }
             release(r, j);
             if i < j {
-                trial.comm.windows_scheduled += 1;
-                trial.comm.windows_missed += 1;
-                trial.events.push(Event::WindowMissed { a: i, b: j, missed });
+                v.comm.windows_scheduled += 1;
+                v.comm.windows_missed += 1;
+                v.events.push(Event::WindowMissed { a: i, b: j, missed });
                 if missed == cfg.windows.missed_limit + pair_index(i, j, n) as u32 {
-                    trial.comm.forced_rendezvous += 1;
-                    trial.events.push(Event::ForcedRendezvous { a: i, b: j });
+                    v.comm.forced_rendezvous += 1;
+                    v.events.push(Event::ForcedRendezvous { a: i, b: j });
                 }
             }
         }
@@ -259,11 +296,11 @@ fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bo
 /// Before planning: a window that opens now (or a mandatory one that must be left for now)
 /// interrupts a default target so the robot reconsiders with the window in mind; an expired
 /// wait ends.
-pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    let speed = trial.p.speed_cells;
-    let r = &mut trial.robots[i];
+fn before_plan(v: &mut TrialView<'_, '_>, i: usize) {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let speed = v.p.speed_cells;
+    let r = &mut v.robots[i];
     if r.wait.is_some_and(|w| w.until < t) {
         r.wait = None;
     }
@@ -282,7 +319,7 @@ pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
 }
 
 /// A robot reached a point of `C_ij`: it waits for `j` until the window's grace ends.
-pub(crate) fn start_waiting(r: &mut Robot, j: usize, _t: u64, cfg: &SimConfig) {
+fn start_waiting(r: &mut Robot, j: usize, cfg: &SimConfig) {
     let until = r.windows[j].t_c + grace(r, j, cfg);
     r.windows[j].reached = true;
     r.wait = Some(Wait { teammate: Some(j), until });
@@ -290,11 +327,11 @@ pub(crate) fn start_waiting(r: &mut Robot, j: usize, _t: u64, cfg: &SimConfig) {
 
 /// Phase 5 for MACE: a comm-aware target when a window is within `δ` and a route fits,
 /// otherwise default exploration.
-pub(crate) fn plan(trial: &mut Trial<'_>, i: usize) -> Option<Target> {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    let speed = trial.p.speed_cells;
-    let r = &trial.robots[i];
+fn plan(v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let speed = v.p.speed_cells;
+    let r = &v.robots[i];
     let n = r.windows.len();
     // Mandatory rendezvous first, in pair order (every robot applies the same order, so the
     // two robots of the lowest forced pair go for each other); then the other open windows,
@@ -307,38 +344,38 @@ pub(crate) fn plan(trial: &mut Trial<'_>, i: usize) -> Option<Target> {
         })
         .collect();
     if open.is_empty() {
-        let target = trial.plan_default(i);
-        if !trial.robots[i].done {
-            measure_corridors(&mut trial.robots[i], &trial.ws, t);
+        let target = v.explore(i);
+        if !v.robots[i].done {
+            measure_corridors(&mut v.robots[i], v.ws, t);
         }
         return target;
     }
     open.sort_unstable();
-    let has_frontiers = explore::prepare(&mut trial.robots[i], &trial.p, &mut trial.ws, t);
+    let has_frontiers = explore::prepare(&mut v.robots[i], v.p, v.ws, t);
     if !has_frontiers {
-        explore::compute_robot_field(&trial.robots[i], &mut trial.ws);
-        trial.ws.frontiers.clear();
+        explore::compute_robot_field(&v.robots[i], v.ws);
+        v.ws.frontiers.clear();
     }
-    measure_corridors(&mut trial.robots[i], &trial.ws, t);
+    measure_corridors(&mut v.robots[i], v.ws, t);
     for &(_, _, _, j) in &open {
-        if let Some(target) = detour(trial, i, j) {
-            return Some(target);
+        if let Some(route) = detour(v, i, j) {
+            return Some(route);
         }
     }
-    let r = &mut trial.robots[i];
+    let r = &mut v.robots[i];
     if !has_frontiers {
         if !r.done {
             r.done = true;
-            trial.events.push(Event::RobotDone { robot: i });
+            v.events.push(Event::RobotDone { robot: i });
         }
         return None;
     }
-    let target = explore::pick_frontier(r, &mut trial.ws, t);
+    let target = explore::pick_frontier(r, v.ws, t);
     if target.is_none() && !r.done {
         r.done = true;
-        trial.events.push(Event::RobotDone { robot: i });
+        v.events.push(Event::RobotDone { robot: i });
     }
-    target
+    target.map(Route::new)
 }
 
 /// Records the robot's distance to each corridor from the field just computed, for the
@@ -358,12 +395,12 @@ fn measure_corridors(r: &mut Robot, ws: &Workspace, t: u64) {
 
 /// The detour decision for teammate `j` (after `explore::prepare`): `Some(target)` with its
 /// path in `ws.path`, or `None` to try another teammate / explore normally.
-fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
-    let t = trial.t;
-    let p = &trial.p;
+fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize) -> Option<Route> {
+    let t = v.t;
+    let p = &v.p;
     let cfg = p.cfg;
-    let ws = &mut trial.ws;
-    let r = &mut trial.robots[i];
+    let ws = &mut v.ws;
+    let r = &mut v.robots[i];
     let belief = &r.belief;
     let free = |k: usize| belief.at(k) == Belief::Free;
     let forced = is_forced(r, j, cfg);
@@ -372,7 +409,7 @@ fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
         ws.path.clear();
         ws.path.push(r.pos);
         r.windows[j].pursued = true;
-        return Some(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } });
+        return Some(Route::new(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } }));
     }
     let budget = (w.t_c as f64 - t as f64) * p.speed_cells;
     let slack = cfg.windows.slack_steps as f64 * p.speed_cells;
@@ -499,18 +536,19 @@ fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
         return None;
     }
     r.windows[j].pursued = true;
-    trial.events.push(Event::Detour {
+    v.events.push(Event::Detour {
         robot: i,
         teammate: j,
         length_cells: length,
         slack: slack_route,
     });
-    Some(Target { cell, kind })
+    Some(Route::new(Target { cell, kind }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Trial;
     use crate::config::{FrontierConfig, SimConfig, WindowConfig};
     use crate::strategy::Strategy;
     use mace_core::formats::ascii;
@@ -541,7 +579,8 @@ mod tests {
         };
         let mut trial =
             Trial::new("room", truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
-        let r = &mut trial.robots[0];
+        let (_, mut v) = trial.split();
+        let r = &mut v.robots[0];
         let geom = *truth.geometry();
         let before = r.journal.len();
         for i in 0..geom.len() {
@@ -553,10 +592,10 @@ mod tests {
             }
         }
         r.absorb_journal_tail(before, |_| ());
-        r.windows[1].t_c = trial.t + budget_steps;
+        r.windows[1].t_c = v.t + budget_steps;
         r.windows[1].corridor = corridor;
         r.clear_target();
-        plan(&mut trial, 0)
+        plan(&mut v, 0).map(|route| route.target())
     }
 
     #[test]

@@ -14,34 +14,79 @@ use crate::config::SimConfig;
 use crate::explore;
 use crate::observer::Event;
 use crate::robot::{Meeting, Robot, Target, TargetKind, Wait};
-use crate::trial::Trial;
-use mace_core::grid::{Belief, Cell};
+use crate::strategy::{StrategyHooks, StrategyInfo};
+use crate::view::{Contact, Route, TrialView};
+use mace_core::grid::Belief;
+
+/// The registry entry.
+pub(crate) const INFO: StrategyInfo = StrategyInfo {
+    name: "rendezvous",
+    label: "Rendezvous",
+    description: "whole-team meetings at the frontier centre of mass, every Δc steps of \
+                  exploration",
+    build: |_| Box::new(Rendezvous),
+};
+
+/// Rendezvous' hooks. The schedule is the robots' own (`Robot::meeting`, `Robot::wait`).
+struct Rendezvous;
+
+impl StrategyHooks for Rendezvous {
+    fn wants_regions(&mut self, v: &TrialView<'_, '_>, group: &[usize]) -> bool {
+        meeting_due(v, group)
+    }
+
+    fn on_contact(&mut self, v: &mut TrialView<'_, '_>, group: &[usize], contact: Contact) {
+        // The region update just made leaves every schedule as it was, so the meeting is
+        // still due exactly when `wants_regions` said so.
+        if contact.regions_updated && meeting_due(v, group) {
+            hold_meeting(v, group);
+        }
+    }
+
+    fn after_contacts(&mut self, v: &mut TrialView<'_, '_>) {
+        check_timeouts(v);
+    }
+
+    fn before_plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) {
+        before_plan(v, i);
+    }
+
+    fn plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
+        plan(v, i)
+    }
+
+    fn on_arrival(&mut self, v: &mut TrialView<'_, '_>, i: usize, target: Target) {
+        if target.kind == TargetKind::Meeting {
+            start_waiting(&mut v.robots[i], v.p.cfg);
+        }
+    }
+}
 
 /// Whether subteam `group` holds a meeting now: it is the whole team, and the team has no
 /// schedule yet or someone is on the way to (or waiting at) the meeting.
-pub(crate) fn meeting_due(trial: &Trial<'_>, group: &[usize]) -> bool {
-    if group.len() != trial.robots.len() {
+fn meeting_due(v: &TrialView<'_, '_>, group: &[usize]) -> bool {
+    if group.len() != v.robots.len() {
         return false;
     }
-    trial.robots.iter().any(|r| match r.meeting {
+    v.robots.iter().any(|r| match r.meeting {
         None => true,
-        Some(m) => m.returning || r.wait.is_some() || trial.t >= m.at,
+        Some(m) => m.returning || r.wait.is_some() || v.t >= m.at,
     })
 }
 
 /// Holds the meeting of the whole team (after `react::update_regions` assigned regions and
 /// left the frontiers in the workspace) and schedules the next one.
-pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
+fn hold_meeting(v: &mut TrialView<'_, '_>, group: &[usize]) {
+    let t = v.t;
+    let cfg = v.p.cfg;
     let leader = group[0];
-    let ws = &mut trial.ws;
-    let belief = &trial.robots[leader].belief;
+    let ws = &mut v.ws;
+    let belief = &v.robots[leader].belief;
     let free = |i: usize| belief.at(i) == Belief::Free;
     let geom = *belief.geometry();
     // Centre of mass of the frontier representatives, snapped to the nearest known-free
     // cell reachable from the team (ties: lowest index).
-    let lpos = trial.robots[leader].pos;
+    let lpos = v.robots[leader].pos;
     ws.unkeyed_robot_field(free, lpos);
     let point = if ws.frontiers.is_empty() {
         lpos
@@ -62,18 +107,18 @@ pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
     // `Δc` steps of exploration — the round trip from the point to the farthest assigned
     // region (out to explore there and back) or robot.
     ws.aux_field.compute(free, &[point], None);
-    let plans = &trial.robots[leader].plans;
+    let plans = &v.robots[leader].plans;
     let buffer_cells = group
         .iter()
-        .flat_map(|&k| [plans.get(k).and_then(|p| p.region), Some(trial.robots[k].pos)])
+        .flat_map(|&k| [plans.get(k).and_then(|p| p.region), Some(v.robots[k].pos)])
         .flatten()
         .map(|q| ws.aux_field.cells_at(q))
         .filter(|d| d.is_finite())
         .fold(0.0f64, f64::max);
-    let buffer_steps = trial.p.steps_for(2.0 * buffer_cells).ceil() as u64;
+    let buffer_steps = v.p.steps_for(2.0 * buffer_cells).ceil() as u64;
     let at = t + cfg.windows.interval_steps + buffer_steps;
     for &k in group {
-        let r = &mut trial.robots[k];
+        let r = &mut v.robots[k];
         let d = ws.aux_field.cells_at(r.pos);
         r.meeting = Some(Meeting {
             point,
@@ -88,16 +133,16 @@ pub(crate) fn hold_meeting(trial: &mut Trial<'_>, group: &[usize]) {
             r.clear_target();
         }
     }
-    trial.comm.meetings += 1;
-    trial.events.push(Event::Meeting { point, at });
+    v.comm.meetings += 1;
+    v.events.push(Event::Meeting { point, at });
 }
 
 /// Phase 4 for Rendezvous: a meeting whose timeout passed is moved `Δc + buffer` later, by
 /// every robot at the same step.
-pub(crate) fn check_timeouts(trial: &mut Trial<'_>) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    for r in &mut trial.robots {
+fn check_timeouts(v: &mut TrialView<'_, '_>) {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    for r in v.robots.iter_mut() {
         let Some(m) = r.meeting.as_mut() else { continue };
         if t > m.at + cfg.windows.meeting_timeout_steps {
             m.at += cfg.windows.interval_steps + m.buffer_steps;
@@ -115,10 +160,10 @@ pub(crate) fn check_timeouts(trial: &mut Trial<'_>) {
 /// Before planning: an exploring robot checks whether it must leave for the meeting now.
 /// The cheap check uses its last measured distance plus the distance it may have driven
 /// since (an upper bound); only when that says "leave" is the distance measured again.
-pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
-    let t = trial.t;
-    let speed = trial.p.speed_cells;
-    let r = &mut trial.robots[i];
+fn before_plan(v: &mut TrialView<'_, '_>, i: usize) {
+    let t = v.t;
+    let speed = v.p.speed_cells;
+    let r = &mut v.robots[i];
     let Some(m) = r.meeting else { return };
     if m.returning || r.wait.is_some() {
         return;
@@ -127,8 +172,8 @@ pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
     if (t as f64) + bound / speed + 1.0 < m.at as f64 {
         return;
     }
-    explore::compute_robot_field(r, &mut trial.ws);
-    let d = trial.ws.robot_field.cells_at(m.point);
+    explore::compute_robot_field(r, v.ws);
+    let d = v.ws.robot_field.cells_at(m.point);
     let m = r.meeting.as_mut().expect("checked above");
     m.dist_cells = d;
     m.dist_step = t;
@@ -142,43 +187,28 @@ pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
 
 /// Phase 5 for Rendezvous: the meeting point when it is time, otherwise default
 /// exploration (remembering the distance to the point for the departure check).
-pub(crate) fn plan(trial: &mut Trial<'_>, i: usize) -> Option<Target> {
-    let t = trial.t;
-    let Some(m) = trial.robots[i].meeting else { return trial.plan_default(i) };
+fn plan(v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
+    let t = v.t;
+    let Some(m) = v.robots[i].meeting else { return v.explore(i) };
     if m.returning {
-        let r = &trial.robots[i];
-        if r.pos == m.point {
-            trial.ws.path.clear();
-            trial.ws.path.push(r.pos);
-            return Some(Target { cell: r.pos, kind: TargetKind::Meeting });
-        }
-        explore::compute_robot_field(r, &mut trial.ws);
-        let belief = &r.belief;
-        trial.ws.robot_field.path_to(|k| belief.at(k) == Belief::Free, m.point, &mut trial.ws.path);
-        return (!trial.ws.path.is_empty())
-            .then_some(Target { cell: m.point, kind: TargetKind::Meeting });
+        return v.route_to(i, m.point, TargetKind::Meeting);
     }
-    let target = trial.plan_default(i);
-    if target.is_none() {
+    let route = v.explore(i);
+    if route.is_none() {
         // Default exploration stopped before computing a field: measure the distance anyway.
-        explore::compute_robot_field(&trial.robots[i], &mut trial.ws);
+        explore::compute_robot_field(&v.robots[i], v.ws);
     }
-    let d = trial.ws.robot_field.cells_at(m.point);
-    if let Some(m) = trial.robots[i].meeting.as_mut() {
+    let d = v.ws.robot_field.cells_at(m.point);
+    if let Some(m) = v.robots[i].meeting.as_mut() {
         m.dist_cells = d;
         m.dist_step = t;
     }
-    target
+    route
 }
 
 /// A robot reached the meeting point: it waits for the team until the timeout.
-pub(crate) fn start_waiting(r: &mut Robot, _t: u64, cfg: &SimConfig) {
+fn start_waiting(r: &mut Robot, cfg: &SimConfig) {
     if let Some(m) = r.meeting {
         r.wait = Some(Wait { teammate: None, until: m.at + cfg.windows.meeting_timeout_steps });
     }
-}
-
-/// The meeting point of robot `r`, if it has a schedule (for logs).
-pub fn meeting_point(r: &Robot) -> Option<Cell> {
-    r.meeting.map(|m| m.point)
 }

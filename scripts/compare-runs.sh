@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Runs the same `mace run` with two builds — a git revision (default `main`) and the working
+# tree — and compares them: whether summary.csv (without the wall-clock columns planner_s and
+# wall_s, and without columns only one side has) and progress.csv (rows at steps both sides
+# record) are byte-identical, and, per map and strategy, the mean finish step of each side
+# with the paired per-seed differences (head − base; negative = the working tree is faster).
+#
+# Usage: bash scripts/compare-runs.sh [BASE_REV] [OUT_DIR] [-- RUN ARGS…]
+#   default RUN ARGS: --map maze,tunnels,tunnels_modified,urban --seeds 20 --log none
+# Examples:
+#   bash scripts/compare-runs.sh main runs/identity            # a refactor changes nothing
+#   bash scripts/compare-runs.sh main runs/fix -- --map maze,tunnels,tunnels_modified,urban \
+#     --seeds 20 --seed-base 100 --strategy mace --log none    # what a fix changes
+# Exit status: 0 when the compared files are identical, 3 when they differ.
+# The base revision is exported with `git archive` (the repository is not touched) and built
+# with the working tree's target directory, so only the workspace crates are compiled again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+base_rev=main
+out=runs/compare
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then base_rev=$1; shift; fi
+if [ $# -gt 0 ] && [ "$1" != "--" ]; then out=$1; shift; fi
+if [ $# -gt 0 ] && [ "$1" = "--" ]; then shift; fi
+if [ $# -gt 0 ]; then
+  run_args=("$@")
+else
+  run_args=(--map maze,tunnels,tunnels_modified,urban --seeds 20 --log none)
+fi
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+target=$(pwd)/target
+
+echo "== building $base_rev ($(git rev-parse --short "$base_rev"))"
+rm -rf "$out/base-src" "$out/base" "$out/head"
+mkdir -p "$out/base-src"
+git archive "$base_rev" | tar -x -C "$out/base-src"
+cargo build --release --quiet --manifest-path "$out/base-src/Cargo.toml" --target-dir "$target" -p mace-cli
+cp "$target/release/mace" "$out/mace-base"
+echo "== building the working tree"
+cargo build --release --quiet -p mace-cli
+cp "$target/release/mace" "$out/mace-head"
+
+for side in base head; do
+  echo "== mace run ${run_args[*]} ($side)"
+  "$out/mace-$side" run "${run_args[@]}" --out "$out/$side" >"$out/$side.txt" 2>"$out/$side.log"
+done
+
+python3 - "$out/base" "$out/head" <<'PY'
+import csv, statistics, sys
+base, head = sys.argv[1], sys.argv[2]
+
+def table(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+def project(header, rows, cols):
+    idx = [header.index(c) for c in cols]
+    return [[r[i] for i in idx] for r in rows]
+
+hb, rb = table(f"{base}/summary.csv")
+hh, rh = table(f"{head}/summary.csv")
+wall = {"planner_s", "wall_s"}
+common = [c for c in hb if c in hh and c not in wall]
+only = sorted((set(hb) ^ set(hh)) - wall)
+same_summary = project(hb, rb, common) == project(hh, rh, common)
+pb_h, pb = table(f"{base}/progress.csv")
+ph_h, ph = table(f"{head}/progress.csv")
+step_b = {(r[0], r[1], r[2], r[3]) for r in pb}
+step_h = {(r[0], r[1], r[2], r[3]) for r in ph}
+both = step_b & step_h
+same_progress = pb_h == ph_h and [r for r in pb if tuple(r[:4]) in both] == [
+    r for r in ph if tuple(r[:4]) in both
+]
+note = f" (compared without {', '.join(only)}, which one side lacks)" if only else ""
+print(f"summary.csv without planner_s, wall_s{note}: {'identical' if same_summary else 'DIFFERENT'}")
+extra = len(step_b ^ step_h)
+note = f" (on the steps both record; {extra} rows only one side has)" if extra else ""
+print(f"progress.csv{note}: {'identical' if same_progress else 'DIFFERENT'}")
+
+def finish(header, rows):
+    ix = {c: header.index(c) for c in ("map", "strategy", "seed", "steps")}
+    return {(r[ix["map"]], r[ix["strategy"]], int(r[ix["seed"]])): int(r[ix["steps"]]) for r in rows}
+
+fb, fh = finish(hb, rb), finish(hh, rh)
+print("finish steps per map and strategy (diff = head - base per seed; negative = head faster):")
+print(f"{'map':<18}{'strategy':<15}{'seeds':>6}{'base mean':>11}{'head mean':>11}{'mean diff':>11}"
+      f"{'diff %':>8}{'sd diff':>9}{'changed':>9}{'faster':>8}{'slower':>8}")
+maps = list(dict.fromkeys(k[0] for k in fb))
+groups = sorted({(m, s) for (m, s, _) in fb}, key=lambda k: (maps.index(k[0]), k[1]))
+for m, s in groups:
+    seeds = sorted(k[2] for k in fb if k[0] == m and k[1] == s and k in fh)
+    if not seeds:
+        continue
+    b = [fb[(m, s, k)] for k in seeds]
+    h = [fh[(m, s, k)] for k in seeds]
+    d = [y - x for x, y in zip(b, h)]
+    mb, mh, md = statistics.mean(b), statistics.mean(h), statistics.mean(d)
+    sd = statistics.stdev(d) if len(d) > 1 else 0.0
+    print(f"{m:<18}{s:<15}{len(seeds):>6}{mb:>11.1f}{mh:>11.1f}{md:>+11.1f}{100 * md / mb:>+7.1f}%"
+          f"{sd:>9.1f}{sum(x != 0 for x in d):>9}{sum(x < 0 for x in d):>8}{sum(x > 0 for x in d):>8}")
+    print("  per seed: " + " ".join(f"{k}:{x:+d}" for k, x in zip(seeds, d)))
+sys.exit(0 if same_summary and same_progress else 3)
+PY
