@@ -11,6 +11,8 @@
 #   bash scripts/compare-runs.sh main runs/identity            # a refactor changes nothing
 #   bash scripts/compare-runs.sh main runs/fix -- --map maze,tunnels,tunnels_modified,urban \
 #     --seeds 20 --seed-base 100 --strategy mace --log none    # what a fix changes
+# IGNORE_COLUMNS="a b" leaves more summary.csv columns out of the comparison (a counter whose
+# definition changed on purpose).
 # Exit status: 0 when the compared files are identical, 3 when they differ.
 # The base revision is exported with `git archive` (the repository is not touched) and built
 # with the working tree's target directory, so only the workspace crates are compiled again.
@@ -45,9 +47,9 @@ for side in base head; do
   "$out/mace-$side" run "${run_args[@]}" --out "$out/$side" >"$out/$side.txt" 2>"$out/$side.log"
 done
 
-python3 - "$out/base" "$out/head" <<'PY'
+python3 - "$out/base" "$out/head" "${IGNORE_COLUMNS:-}" <<'PY'
 import csv, statistics, sys
-base, head = sys.argv[1], sys.argv[2]
+base, head, ignore = sys.argv[1], sys.argv[2], sys.argv[3].split()
 
 def table(path):
     with open(path, newline="") as f:
@@ -61,8 +63,8 @@ def project(header, rows, cols):
 hb, rb = table(f"{base}/summary.csv")
 hh, rh = table(f"{head}/summary.csv")
 wall = {"planner_s", "wall_s"}
-common = [c for c in hb if c in hh and c not in wall]
-only = sorted((set(hb) ^ set(hh)) - wall)
+common = [c for c in hb if c in hh and c not in wall and c not in ignore]
+only = sorted(((set(hb) ^ set(hh)) - wall) | (set(ignore) & set(hb) & set(hh)))
 same_summary = project(hb, rb, common) == project(hh, rh, common)
 pb_h, pb = table(f"{base}/progress.csv")
 ph_h, ph = table(f"{head}/progress.csv")
@@ -72,7 +74,7 @@ both = step_b & step_h
 same_progress = pb_h == ph_h and [r for r in pb if tuple(r[:4]) in both] == [
     r for r in ph if tuple(r[:4]) in both
 ]
-note = f" (compared without {', '.join(only)}, which one side lacks)" if only else ""
+note = f" (compared without {', '.join(only)}: one side lacks it or it is ignored)" if only else ""
 print(f"summary.csv without planner_s, wall_s{note}: {'identical' if same_summary else 'DIFFERENT'}")
 extra = len(step_b ^ step_h)
 note = f" (on the steps both record; {extra} rows only one side has)" if extra else ""

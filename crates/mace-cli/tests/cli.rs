@@ -314,7 +314,7 @@ fn mace_run(map: &Path, cfg: &Path, out: &Path, extra: &[&str]) -> Output {
     output
 }
 
-const SUMMARY_COLUMNS: [&str; 25] = [
+const SUMMARY_COLUMNS: [&str; 27] = [
     "map",
     "strategy",
     "seed",
@@ -338,8 +338,33 @@ const SUMMARY_COLUMNS: [&str; 25] = [
     "comm_travel_steps",
     "wait_steps",
     "redundant_cells",
+    "explore_steps",
+    "explore_new_cells",
     "planner_s",
     "wall_s",
+];
+
+const WINDOWS_COLUMNS: [&str; 20] = [
+    "map",
+    "strategy",
+    "seed",
+    "kind",
+    "robots",
+    "scheduled_step",
+    "t_c",
+    "forced",
+    "corridor_cells",
+    "corridor_x_m",
+    "corridor_y_m",
+    "dist_at_open_m",
+    "pursued",
+    "why_not",
+    "arrived_step",
+    "waited_steps",
+    "travel_steps",
+    "travel_new_cells",
+    "outcome",
+    "closed_step",
 ];
 
 /// A CSV file as its header and rows of fields.
@@ -355,8 +380,8 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 }
 
 /// The reproducible content of a run directory: summary.csv without the wall-clock columns,
-/// and progress.csv and aggregate.csv whole.
-fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String) {
+/// and progress.csv, windows.csv and aggregate.csv whole.
+fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String, String) {
     let (header, rows) = read_csv(&dir.join("summary.csv"));
     let wall: Vec<usize> = header
         .iter()
@@ -375,7 +400,79 @@ fn reproducible_csvs(dir: &Path) -> (Vec<Vec<String>>, String, String) {
         .collect();
     let read =
         |name: &str| fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
-    (kept, read("progress.csv"), read("aggregate.csv"))
+    (kept, read("progress.csv"), read("windows.csv"), read("aggregate.csv"))
+}
+
+/// Checks that every trial's window and meeting counters in `dir/summary.csv` are the counts
+/// README defines over its rows in `dir/windows.csv`, that those rows come in canonical order
+/// and that their per-robot lists have one value per robot. Returns the number of rows per
+/// outcome.
+fn reconcile_windows(dir: &Path) -> std::collections::BTreeMap<String, usize> {
+    let (header, summary) = read_csv(&dir.join("summary.csv"));
+    let (wheader, windows) = read_csv(&dir.join("windows.csv"));
+    assert_eq!(wheader, WINDOWS_COLUMNS);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let wcol = |name: &str| WINDOWS_COLUMNS.iter().position(|h| *h == name).unwrap();
+    let mut outcomes = std::collections::BTreeMap::new();
+    let mut next = 0;
+    for r in &summary {
+        let trial = &r[..3];
+        let rows: Vec<&Vec<String>> = windows.iter().filter(|w| &w[..3] == trial).collect();
+        // The trial's rows are contiguous, in summary order, sorted by close step then robots.
+        assert!(windows[next..next + rows.len()].iter().all(|w| &w[..3] == trial), "{trial:?}");
+        next += rows.len();
+        let key = |w: &Vec<String>| {
+            let robots: Vec<u64> = w[4].split(';').map(|x| x.parse().unwrap()).collect();
+            (w[wcol("closed_step")].parse::<u64>().unwrap(), robots)
+        };
+        assert!(rows.windows(2).all(|p| key(p[0]) < key(p[1])), "{trial:?}: order");
+        let count = |f: &dyn Fn(&Vec<String>) -> bool| rows.iter().filter(|w| f(w)).count() as u64;
+        let outcome = |w: &Vec<String>| w[wcol("outcome")].clone();
+        let window = |w: &Vec<String>| w[wcol("kind")] == "window";
+        let due = |w: &Vec<String>| window(w) && outcome(w) != "open_at_end";
+        let met = |w: &Vec<String>| window(w) && outcome(w).starts_with("met_");
+        let per_robot = |w: &Vec<String>, c: &str| -> Vec<String> {
+            let v: Vec<String> = w[wcol(c)].split(';').map(String::from).collect();
+            assert_eq!(v.len(), w[4].split(';').count(), "{trial:?} {c}: one value per robot");
+            v
+        };
+        let attended: u64 = rows
+            .iter()
+            .filter(|w| due(w))
+            .map(|w| per_robot(w, "arrived_step").iter().filter(|a| !a.is_empty()).count() as u64)
+            .sum();
+        let sum = |c: &str| -> u64 {
+            rows.iter().flat_map(|w| per_robot(w, c)).map(|v| v.parse::<u64>().unwrap()).sum()
+        };
+        let want = [
+            ("windows_scheduled", count(&due)),
+            ("windows_successful", count(&met)),
+            ("windows_missed", count(&|w| window(w) && outcome(w) == "missed")),
+            ("forced_rendezvous", count(&|w| due(w) && w[wcol("forced")] == "true")),
+            ("windows_attended", attended),
+            ("meetings", count(&|w| w[wcol("kind")] == "meeting" && outcome(w) == "met")),
+            ("wait_steps", sum("waited_steps")),
+            ("comm_travel_steps", sum("travel_steps")),
+        ];
+        for (name, value) in want {
+            assert_eq!(r[col(name)], value.to_string(), "{trial:?}: {name}");
+        }
+        for w in rows {
+            *outcomes.entry(format!("{} {}", w[1], outcome(w))).or_insert(0) += 1;
+            let robots = w[4].split(';').count();
+            assert_eq!(robots, if window(w) { 2 } else { r[col("team_size")].parse().unwrap() });
+            for ((p, why), arrived) in per_robot(w, "pursued")
+                .iter()
+                .zip(per_robot(w, "why_not"))
+                .zip(per_robot(w, "arrived_step"))
+            {
+                assert_eq!(p == "true", why.is_empty(), "{w:?}: a reason exactly when not pursued");
+                assert!(p == "true" || arrived.is_empty(), "{w:?}: only a pursuer arrives");
+            }
+        }
+    }
+    assert_eq!(next, windows.len(), "every windows.csv row belongs to a trial of summary.csv");
+    outcomes
 }
 
 /// `<repo root>/../shared/foxglove-schemas`, or `None` after printing why.
@@ -513,9 +610,18 @@ fn run_writes_every_output() {
             .map(|p| p[3].parse().unwrap())
             .collect();
         let last: u64 = r[6].parse().unwrap();
-        let want: Vec<u64> = (1..=last).filter(|s| s.is_multiple_of(10) || *s == last).collect();
+        let want: Vec<u64> = (0..=last).filter(|s| s.is_multiple_of(10) || *s == last).collect();
         assert_eq!(steps, want, "{r:?}");
     }
+    let step0 = progress.iter().find(|p| p[3] == "0").unwrap();
+    assert!(step0[4].parse::<f64>().unwrap() > 0.0, "step 0 has the first sensing: {step0:?}");
+
+    let outcomes = reconcile_windows(&out);
+    for want in ["mace missed", "rendezvous met"] {
+        assert!(outcomes.contains_key(want), "no `{want}` row: {outcomes:?}");
+    }
+    assert!(outcomes.keys().any(|k| k.starts_with("mace met_")), "{outcomes:?}");
+    assert!(outcomes.keys().all(|k| !k.starts_with("opportunistic")), "{outcomes:?}");
 
     let (header, agg) = read_csv(&out.join("aggregate.csv"));
     assert_eq!(header[..5], ["map", "strategy", "trials", "finished", "mean_steps"]);
@@ -605,9 +711,15 @@ fn run_writes_every_output() {
     assert!(ids.iter().all(|id| !id.contains('/') && !id.starts_with("corridor_")), "{ids:?}");
 
     let none_out = dir.0.join("no-log");
-    mace_run(&map, &cfg, &none_out, &["--seeds", "1", "--log", "none"]);
+    mace_run(
+        &map,
+        &cfg,
+        &none_out,
+        &["--seeds", "1", "--log", "none", "--strategy", "opportunistic"],
+    );
     assert!(!none_out.join("trials").exists());
-    assert_eq!(read_csv(&none_out.join("summary.csv")).1.len(), 3);
+    assert_eq!(read_csv(&none_out.join("summary.csv")).1.len(), 1);
+    assert!(!none_out.join("windows.csv").exists(), "no windows.csv without windows");
 }
 
 #[test]
@@ -745,6 +857,7 @@ fn thread_count_does_not_change_results() {
     mace_run(&map, &cfg, &one, &["--seeds", "3", "--log", "none", "--threads", "1"]);
     mace_run(&map, &cfg, &two, &["--seeds", "3", "--log", "none", "--threads", "2"]);
     assert_eq!(reproducible_csvs(&one), reproducible_csvs(&two));
+    reconcile_windows(&one);
 }
 
 #[test]

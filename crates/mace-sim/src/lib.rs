@@ -22,6 +22,7 @@ mod strategies;
 pub mod strategy;
 pub mod trial;
 mod view;
+pub mod windows;
 mod workspace;
 
 pub use batch::{BatchMap, TrialSpec, run_batch, trial_specs};
@@ -31,4 +32,5 @@ pub use metrics::{CommStats, StepRecord, TrialResult};
 pub use observer::{Event, StepObserver};
 pub use strategy::{Strategy, StrategyHooks, StrategyInfo};
 pub use trial::{SimError, Trial, start_cell};
-pub use view::{Contact, Route, TrialView};
+pub use view::{Activity, Contact, Route, TrialView};
+pub use windows::{RobotWindow, WhyNot, WindowKind, WindowOutcome, WindowRecord};

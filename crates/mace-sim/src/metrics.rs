@@ -6,6 +6,7 @@
 //! union (global coverage) and the intersection (shared coverage) change in `O(1)` per cell
 //! learned instead of a scan of the map every step.
 
+use crate::windows::WindowRecord;
 use mace_core::grid::{Cell, GridGeometry, NEIGHBORS_8, TruthGrid};
 
 /// The explorable cells of a trial and how many robots know each one free.
@@ -166,7 +167,7 @@ impl Coverage {
 /// Coverage after one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepRecord {
-    /// The step (1-based: the state after `step` steps).
+    /// The step: the state after `step` steps (0: after the first sensing).
     pub step: u64,
     /// Global coverage (union).
     pub global: f32,
@@ -175,6 +176,9 @@ pub struct StepRecord {
 }
 
 /// Counters of communication events, and of the effort they cost, over a trial.
+///
+/// The window and meeting counters are counts over the trial's [`WindowRecord`]s
+/// (`windows.csv`), exactly: a test reconciles them for every trial.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct CommStats {
     /// Link-up events (a pair coming into communication).
@@ -183,18 +187,25 @@ pub struct CommStats {
     pub exchanges: u32,
     /// Region auctions triggered by a changed fused map.
     pub region_updates: u32,
-    /// Windows that came due (MACE), counted once per pair.
+    /// MACE windows that came due, once per pair: window records whose outcome is a
+    /// `met_*` one or `missed` (`windows_successful + windows_missed`).
     pub windows_scheduled: u32,
-    /// Windows pursued by a robot that reached the corridor or its teammate in time,
-    /// counted per robot.
+    /// Robots that pursued a window that came due and reached the corridor or their
+    /// teammate, counted per robot: over window records that came due, the robots with an
+    /// arrival step. It counts robots where `windows_successful` counts pairs, and a window
+    /// met by chance adds to `windows_successful` only, so the two need not be close.
     pub windows_attended: u32,
-    /// Windows in which the pair communicated, once per pair.
+    /// Windows in which the pair communicated, once per pair, whoever pursued them: window
+    /// records with outcome `met_both_pursuing`, `met_one_pursuing` or `met_by_chance`.
     pub windows_successful: u32,
-    /// Windows that closed without contact, once per pair.
+    /// Windows that closed without contact, once per pair: window records with outcome
+    /// `missed`.
     pub windows_missed: u32,
-    /// Mandatory rendezvous started, once per pair.
+    /// Mandatory-rendezvous windows that came due, once per pair and window: window records
+    /// with `forced` whose outcome is not `open_at_end`.
     pub forced_rendezvous: u32,
-    /// Whole-team meetings held (Rendezvous).
+    /// Scheduled whole-team meetings held (Rendezvous): meeting records with outcome `met`.
+    /// The team starting together at step 0 is not one.
     pub meetings: u32,
     /// Robot-steps spent heading for a teammate (MACE detours and corridor trips,
     /// Rendezvous returns), summed over robots.
@@ -204,6 +215,12 @@ pub struct CommStats {
     /// Explorable cells a robot sensed itself although a teammate already knew them
     /// (redundant exploration), summed over robots.
     pub redundant_cells: u64,
+    /// Robot-steps driven towards a default-exploration frontier target, summed over robots.
+    pub explore_steps: u64,
+    /// Cells new to a robot's belief that it sensed on those steps, summed over robots
+    /// (with `explore_steps`, the new cells per robot-step of ordinary exploration, against
+    /// windows.csv's `travel_new_cells` / `travel_steps` on the way to a window).
+    pub explore_new_cells: u64,
 }
 
 /// The outcome of one trial.
@@ -229,8 +246,11 @@ pub struct TrialResult {
     pub distance_m: Vec<f64>,
     /// Communication counters.
     pub comm: CommStats,
-    /// Coverage after every step.
+    /// Coverage after the first sensing (step 0) and after every step.
     pub progress: Vec<StepRecord>,
+    /// Every MACE window and Rendezvous meeting, in canonical order (closing step, then
+    /// robots); windows still scheduled at the end close as `open_at_end` at `steps`.
+    pub windows: Vec<WindowRecord>,
     /// Wall-clock seconds spent choosing targets (all robots). Not deterministic: excluded
     /// from equality checks between runs.
     pub planner_s: f64,

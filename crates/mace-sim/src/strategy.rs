@@ -15,6 +15,10 @@
 use crate::config::SimConfig;
 use crate::robot::Target;
 use crate::view::{Contact, Route, TrialView};
+#[cfg(doc)]
+use crate::windows::WindowOutcome;
+use crate::windows::WindowRecord;
+use mace_core::grid::GridGeometry;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
 use std::str::FromStr;
@@ -56,8 +60,16 @@ pub trait StrategyHooks: Send {
     /// Phase 6: robot `robot` reached `target`. The target is cleared after this hook.
     fn on_arrival(&mut self, _view: &mut TrialView<'_, '_>, _robot: usize, _target: Target) {}
 
-    /// Phase 8, after moving and sensing, before coverage is recorded.
+    /// Phase 8, after moving and sensing, before coverage is recorded
+    /// ([`TrialView::activity`] says what each robot did).
     fn end_of_step(&mut self, _view: &mut TrialView<'_, '_>) {}
+
+    /// The trial's window and meeting records (`windows.csv`), in any order: those that
+    /// closed, and those still scheduled at step count `end_step` closed as
+    /// [`WindowOutcome::OpenAtEnd`] at `end_step`. Default: none.
+    fn window_records(&self, _end_step: u64) -> Vec<WindowRecord> {
+        Vec::new()
+    }
 }
 
 /// A registered strategy: its names, and how a trial builds its hooks.
@@ -69,8 +81,12 @@ pub struct StrategyInfo {
     pub label: &'static str,
     /// One line saying what it does (shown by `mace run --help`).
     pub description: &'static str,
-    /// The hooks for one trial with `config` (they may keep per-trial state).
-    pub build: fn(config: &SimConfig) -> Box<dyn StrategyHooks>,
+    /// Whether its trials keep window or meeting records
+    /// ([`StrategyHooks::window_records`]), so a run directory gets `windows.csv`.
+    pub records_windows: bool,
+    /// The hooks for one trial with `config` on a grid of `geometry` (they may keep
+    /// per-trial state).
+    pub build: fn(config: &SimConfig, geometry: &GridGeometry) -> Box<dyn StrategyHooks>,
 }
 
 /// Strategies registered at run time with [`Strategy::register`], after the built-in ones.
@@ -172,9 +188,14 @@ impl Strategy {
         self.info().description
     }
 
+    /// Whether its trials keep window or meeting records (`windows.csv`).
+    pub fn records_windows(self) -> bool {
+        self.info().records_windows
+    }
+
     /// The hooks of one trial of this strategy.
-    pub fn build(self, config: &SimConfig) -> Box<dyn StrategyHooks> {
-        (self.info().build)(config)
+    pub fn build(self, config: &SimConfig, geometry: &GridGeometry) -> Box<dyn StrategyHooks> {
+        (self.info().build)(config, geometry)
     }
 }
 
@@ -277,17 +298,32 @@ mod tests {
 
     #[test]
     fn registering_checks_names() {
-        fn build(_: &SimConfig) -> Box<dyn StrategyHooks> {
+        fn build(_: &SimConfig, _: &GridGeometry) -> Box<dyn StrategyHooks> {
             struct Idle;
             impl StrategyHooks for Idle {}
             Box::new(Idle)
         }
-        static TAKEN: StrategyInfo =
-            StrategyInfo { name: "mace", label: "x", description: "x", build };
-        static BAD: StrategyInfo =
-            StrategyInfo { name: "Has Space", label: "x", description: "x", build };
-        static OK: StrategyInfo =
-            StrategyInfo { name: "unit-test-idle", label: "Idle", description: "x", build };
+        static TAKEN: StrategyInfo = StrategyInfo {
+            name: "mace",
+            label: "x",
+            description: "x",
+            records_windows: false,
+            build,
+        };
+        static BAD: StrategyInfo = StrategyInfo {
+            name: "Has Space",
+            label: "x",
+            description: "x",
+            records_windows: false,
+            build,
+        };
+        static OK: StrategyInfo = StrategyInfo {
+            name: "unit-test-idle",
+            label: "Idle",
+            description: "x",
+            records_windows: false,
+            build,
+        };
         assert_eq!(Strategy::register(&TAKEN), Err(RegisterError::Taken("mace".into())));
         assert!(matches!(Strategy::register(&BAD), Err(RegisterError::BadName(_))));
         let s = Strategy::register(&OK).unwrap();

@@ -9,7 +9,8 @@ use crate::params::Params;
 use crate::react;
 use crate::robot::{Robot, Target, TargetKind};
 use crate::strategy::{Strategy, StrategyHooks};
-use crate::view::TrialView;
+use crate::view::{Activity, TrialView};
+use crate::windows::WindowRecord;
 use crate::workspace::Workspace;
 use mace_core::grid::{Belief, Cell, TruthGrid};
 use mace_core::paths::astar;
@@ -64,6 +65,7 @@ pub struct Trial<'a> {
     comm: CommStats,
     ws: Workspace,
     events: Vec<Event>,
+    activity: Vec<Activity>,
     progress: Vec<StepRecord>,
     planner_s: f64,
     started: Instant,
@@ -105,7 +107,7 @@ impl<'a> Trial<'a> {
         let mut trial = Trial {
             truth,
             strategy,
-            hooks: strategy.build(cfg),
+            hooks: strategy.build(cfg, &geom),
             map_name: map_name.to_string(),
             seed,
             start,
@@ -116,6 +118,7 @@ impl<'a> Trial<'a> {
             comm: CommStats::default(),
             ws: Workspace::new(&geom, cfg.vop.max_sinks),
             events: Vec::new(),
+            activity: vec![Activity::default(); n],
             progress: Vec::new(),
             planner_s: 0.0,
             started: Instant::now(),
@@ -123,6 +126,7 @@ impl<'a> Trial<'a> {
             p,
         };
         trial.sense_all();
+        trial.record_progress();
         Ok(trial)
     }
 
@@ -231,15 +235,19 @@ impl<'a> Trial<'a> {
             hooks.end_of_step(&mut view);
         }
         self.t += 1;
+        self.record_progress();
+        if self.coverage.shared() >= self.p.cfg.coverage_target {
+            self.finished = true;
+        }
+        observer.on_step(self, &self.events);
+    }
+
+    fn record_progress(&mut self) {
         self.progress.push(StepRecord {
             step: self.t,
             global: self.coverage.global() as f32,
             shared: self.coverage.shared() as f32,
         });
-        if self.coverage.shared() >= self.p.cfg.coverage_target {
-            self.finished = true;
-        }
-        observer.on_step(self, &self.events);
     }
 
     fn update_links(&mut self) {
@@ -260,6 +268,9 @@ impl<'a> Trial<'a> {
         self.links = links;
     }
 
+    /// Senses for every robot; each robot's count of cells new to its belief goes to its
+    /// activity, and a robot that drove towards a default-exploration frontier adds the step
+    /// and those cells to the exploration counters.
     fn sense_all(&mut self) {
         let range = self.p.lidar_cells;
         for r in &mut self.robots {
@@ -278,6 +289,14 @@ impl<'a> Trial<'a> {
             if r.done && !r.frontiers.is_empty() {
                 r.done = false;
             }
+            let activity = &mut self.activity[id];
+            activity.new_cells = (r.journal.len() - before) as u32;
+            if activity.wait.is_none()
+                && activity.target.is_some_and(|x| x.kind == TargetKind::Frontier)
+            {
+                self.comm.explore_steps += 1;
+                self.comm.explore_new_cells += u64::from(activity.new_cells);
+            }
         }
     }
 
@@ -291,6 +310,7 @@ impl<'a> Trial<'a> {
             ws: &mut self.ws,
             events: &mut self.events,
             comm: &mut self.comm,
+            activity: &self.activity,
         };
         (&mut *self.hooks, view)
     }
@@ -381,6 +401,7 @@ impl<'a> Trial<'a> {
         let t = self.t;
         for i in 0..self.robots.len() {
             let r = &mut self.robots[i];
+            self.activity[i] = Activity { wait: r.wait, target: r.target, new_cells: 0 };
             if r.wait.is_some() {
                 self.comm.wait_steps += 1;
             } else if r.target.is_some_and(|x| !matches!(x.kind, TargetKind::Frontier)) {
@@ -429,6 +450,14 @@ impl<'a> Trial<'a> {
         }
     }
 
+    /// The window and meeting records so far, in canonical order (closing step, then
+    /// robots); those still scheduled close as `open_at_end` at the current step count.
+    pub fn window_records(&self) -> Vec<WindowRecord> {
+        let mut records = self.hooks.window_records(self.t);
+        WindowRecord::sort(&mut records);
+        records
+    }
+
     /// The result so far.
     pub fn result(&self) -> TrialResult {
         TrialResult {
@@ -443,6 +472,7 @@ impl<'a> Trial<'a> {
             distance_m: self.robots.iter().map(|r| r.stats.distance_m).collect(),
             comm: self.comm.clone(),
             progress: self.progress.clone(),
+            windows: self.window_records(),
             planner_s: self.planner_s,
             wall_s: self.started.elapsed().as_secs_f64(),
         }

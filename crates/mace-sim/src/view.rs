@@ -13,7 +13,7 @@ use crate::explore;
 use crate::metrics::CommStats;
 use crate::observer::Event;
 use crate::params::Params;
-use crate::robot::{Robot, Target, TargetKind};
+use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::workspace::Workspace;
 use mace_core::grid::{Belief, Cell, GridGeometry};
 
@@ -49,6 +49,18 @@ pub struct Contact {
     pub regions_updated: bool,
 }
 
+/// What a robot did in the move and sense phases of this step (for
+/// [`crate::StrategyHooks::end_of_step`]; earlier hooks see the previous step's).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Activity {
+    /// It stood waiting (and did not move).
+    pub wait: Option<Wait>,
+    /// Otherwise, the target it drove towards (`None`: it had none and stood still).
+    pub target: Option<Target>,
+    /// Cells new to its belief that its sensing found after the move.
+    pub new_cells: u32,
+}
+
 /// What a strategy's hooks see of a trial (see the module documentation).
 #[derive(Debug)]
 pub struct TrialView<'v, 'a> {
@@ -59,6 +71,7 @@ pub struct TrialView<'v, 'a> {
     pub(crate) ws: &'v mut Workspace,
     pub(crate) events: &'v mut Vec<Event>,
     pub(crate) comm: &'v mut CommStats,
+    pub(crate) activity: &'v [Activity],
 }
 
 impl TrialView<'_, '_> {
@@ -95,6 +108,11 @@ impl TrialView<'_, '_> {
     /// This step's links (on true positions, as the radios see them).
     pub fn links(&self) -> &Links {
         self.links
+    }
+
+    /// What robot `i` did in this step's move and sense phases.
+    pub fn activity(&self, i: usize) -> Activity {
+        self.activity[i]
     }
 
     /// Adds an event to this step's list (observers and logs see it).

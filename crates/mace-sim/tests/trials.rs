@@ -8,7 +8,10 @@ use mace_core::mapgen::maze::{self, MazeParams};
 use mace_core::mapgen::urban::{self, UrbanParams};
 use mace_core::visibility::{FovScratch, for_each_visible};
 use mace_sim::batch::{BatchMap, run_batch, trial_specs};
-use mace_sim::{Event, SimConfig, StepObserver, Strategy, Trial, TrialResult, start_cell};
+use mace_sim::{
+    Event, SimConfig, StepObserver, Strategy, Trial, TrialResult, WindowKind, WindowOutcome,
+    start_cell,
+};
 
 fn small_maze(seed: u64) -> TruthGrid {
     maze::generate(&MazeParams { seed, width_m: 72, height_m: 64, ..MazeParams::default() })
@@ -285,4 +288,73 @@ fn the_same_seed_starts_every_strategy_in_the_same_cell() {
         .collect();
     assert!(starts.windows(2).all(|w| w[0] == w[1]));
     assert_ne!(start_cell(&truth, 9), start_cell(&truth, 10));
+}
+
+/// Every counter of windows and meetings is a count over the trial's window records, and
+/// the records account for every robot-step of waiting and of travel towards a teammate.
+#[test]
+fn window_records_reconcile_with_the_counters() {
+    let mut seen: Vec<WindowOutcome> = Vec::new();
+    let mut measured = 0;
+    for (truth, seed) in [(small_maze(7), 1), (small_urban(3), 0), (small_urban(4), 2)] {
+        let cfg = config_for(&truth);
+        let start = start_cell(&truth, seed).unwrap();
+        for strategy in Strategy::ALL {
+            let r = Trial::new("t", &truth, start, &cfg, strategy, seed).unwrap().run(&mut ());
+            let w = &r.windows;
+            let c = &r.comm;
+            let what = format!("{strategy} seed {seed}");
+            assert!(c.explore_steps > 0 && c.explore_new_cells > 0, "{what}: {c:?}");
+            assert_eq!(w.is_empty(), strategy == Strategy::Opportunistic, "{what}");
+            let count = |f: &dyn Fn(&mace_sim::WindowRecord) -> bool| {
+                w.iter().filter(|x| f(x)).count() as u32
+            };
+            let window = |x: &mace_sim::WindowRecord| x.kind == WindowKind::Window;
+            let due = |x: &mace_sim::WindowRecord| window(x) && x.outcome.came_due();
+            assert_eq!(c.windows_scheduled, count(&due), "{what}");
+            assert_eq!(c.windows_successful, count(&|x| window(x) && x.outcome.met()), "{what}");
+            assert_eq!(c.windows_missed, count(&|x| x.outcome == WindowOutcome::Missed), "{what}");
+            assert_eq!(c.forced_rendezvous, count(&|x| due(x) && x.forced), "{what}");
+            let attended: usize = w
+                .iter()
+                .filter(|x| due(x))
+                .map(|x| x.robots.iter().filter(|q| q.arrived_step.is_some()).count())
+                .sum();
+            assert_eq!(c.windows_attended as usize, attended, "{what}");
+            assert_eq!(c.meetings, count(&|x| x.outcome == WindowOutcome::Met), "{what}");
+            let sum = |f: &dyn Fn(&mace_sim::RobotWindow) -> u64| -> u64 {
+                w.iter().flat_map(|x| &x.robots).map(f).sum()
+            };
+            assert_eq!(c.wait_steps, sum(&|q| q.waited_steps), "{what}");
+            assert_eq!(c.comm_travel_steps, sum(&|q| q.travel_steps), "{what}");
+            for (k, x) in w.iter().enumerate() {
+                let ids: Vec<usize> = x.robot_ids().collect();
+                match x.kind {
+                    WindowKind::Window => assert!(ids.len() == 2 && ids[0] < ids[1], "{x:?}"),
+                    WindowKind::Meeting => assert_eq!(ids, (0..cfg.team_size).collect::<Vec<_>>()),
+                }
+                assert!(x.scheduled_step < x.t_c && x.scheduled_step <= x.closed_step, "{x:?}");
+                assert!(x.closed_step <= r.steps);
+                assert_eq!(x.outcome == WindowOutcome::OpenAtEnd, x.closed_step == r.steps);
+                if k > 0 {
+                    let prev = &w[k - 1];
+                    assert!(
+                        (prev.closed_step, prev.robot_ids().collect::<Vec<_>>())
+                            < (x.closed_step, ids)
+                    );
+                }
+                for q in &x.robots {
+                    assert_eq!(q.pursued, q.why_not.is_none(), "{x:?}");
+                    assert!(q.arrived_step.is_none_or(|s| q.pursued && s <= x.closed_step));
+                    measured += usize::from(q.dist_at_open_m.is_some());
+                }
+                seen.push(x.outcome);
+            }
+        }
+    }
+    for want in [WindowOutcome::Missed, WindowOutcome::Met, WindowOutcome::OpenAtEnd] {
+        assert!(seen.contains(&want), "the trials must exercise {want:?}");
+    }
+    assert!(seen.iter().any(|o| o.met() && *o != WindowOutcome::Met), "a MACE window met");
+    assert!(measured > 0, "distances at opening are measured");
 }

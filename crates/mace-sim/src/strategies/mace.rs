@@ -24,11 +24,13 @@ use crate::observer::Event;
 use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::strategy::{StrategyHooks, StrategyInfo};
 use crate::view::{Contact, Route, TrialView};
+use crate::windows::{PendingWindow, WindowKind, WindowOutcome, WindowRecord};
 use crate::workspace::Workspace;
 use mace_core::corridor::{
     CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points,
 };
-use mace_core::grid::{Belief, Cell};
+use mace_core::distance_field::DistanceField;
+use mace_core::grid::{Belief, Cell, GridGeometry};
 use mace_core::orienteering::{RouteKind, SolveOptions, VopInstance};
 use mace_core::planning_graph::PlanningGraph;
 
@@ -38,33 +40,218 @@ pub(crate) const INFO: StrategyInfo = StrategyInfo {
     label: "MACE",
     description: "communication windows, orienteering detours, waiting, mandatory rendezvous \
                   (the paper's MACE)",
-    build: |_| Box::new(Mace),
+    records_windows: true,
+    build: |config, geom| Box::new(Mace { log: WindowLog::new(config, geom) }),
 };
 
-/// MACE's hooks. All its state is the robots' own (`Robot::windows`, `Robot::wait`).
-struct Mace;
+/// MACE's hooks. Its schedules are the robots' own (`Robot::windows`, `Robot::wait`); the
+/// hooks keep only the window records, which no decision reads.
+struct Mace {
+    log: WindowLog,
+}
 
 impl StrategyHooks for Mace {
     fn on_contact(&mut self, v: &mut TrialView<'_, '_>, group: &[usize], contact: Contact) {
-        on_contact(v, group, contact.map_changed);
+        on_contact(v, &mut self.log, group, contact.map_changed);
     }
 
     fn after_contacts(&mut self, v: &mut TrialView<'_, '_>) {
-        close_windows(v);
+        close_windows(v, &mut self.log);
+        self.log.measure_openings(v);
     }
 
     fn before_plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) {
         before_plan(v, i);
+        self.log.note_serving(v, i);
     }
 
     fn plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
-        plan(v, i)
+        plan(v, &mut self.log, i)
     }
 
     fn on_arrival(&mut self, v: &mut TrialView<'_, '_>, i: usize, target: Target) {
         if let TargetKind::CommPoint { teammate } = target.kind {
             start_waiting(&mut v.robots[i], teammate, v.p.cfg);
+            self.log.window(i, teammate).arrive(i, v.t);
         }
+    }
+
+    fn end_of_step(&mut self, v: &mut TrialView<'_, '_>) {
+        self.log.count_effort(v);
+    }
+
+    fn window_records(&self, end_step: u64) -> Vec<WindowRecord> {
+        self.log.records(end_step)
+    }
+}
+
+/// How a window ends when the pair gets a new one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Closing {
+    /// The pair communicated while it was open.
+    Met,
+    /// Its grace passed without contact.
+    Missed,
+    /// The pair met before it opened, on a changed map: it never came due and leaves no
+    /// record.
+    Replaced,
+}
+
+/// The record of every pair's current window and of the windows that closed. Its
+/// measurements use their own distance field, so they cannot change a decision.
+struct WindowLog {
+    /// Team size.
+    n: usize,
+    /// `δ`.
+    lookahead_steps: u64,
+    /// The grid (corridor centres in metres).
+    geom: GridGeometry,
+    /// Per pair, in [`pair_index`] order: its window now scheduled.
+    pending: Vec<PendingWindow>,
+    /// Windows that closed, in closing order.
+    closed: Vec<WindowRecord>,
+    /// Scratch field for the distance to a corridor when a window opens, allocated at the
+    /// first opening.
+    field: Option<DistanceField>,
+}
+
+impl WindowLog {
+    /// The windows every pair starts with: `t_c = Δc`, no corridor yet.
+    fn new(cfg: &SimConfig, geom: &GridGeometry) -> Self {
+        let n = cfg.team_size;
+        let mut pending = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+        for a in 0..n {
+            for b in a + 1..n {
+                let forced = cfg.windows.missed_limit + pair_index(a, b, n) as u32 == 0;
+                pending.push(PendingWindow::new(
+                    WindowKind::Window,
+                    [a, b],
+                    0,
+                    cfg.windows.interval_steps,
+                    forced,
+                    &[],
+                    geom,
+                ));
+            }
+        }
+        Self {
+            n,
+            lookahead_steps: cfg.windows.lookahead_steps,
+            geom: *geom,
+            pending,
+            closed: Vec::new(),
+            field: None,
+        }
+    }
+
+    /// The current window of the pair `(i, j)`.
+    fn window(&mut self, i: usize, j: usize) -> &mut PendingWindow {
+        &mut self.pending[pair_index(i, j, self.n)]
+    }
+
+    /// The pair `(a, b)` has a new window, as robot `a` now holds it (scheduled at `t`);
+    /// the one it replaces closes as `how`.
+    fn reschedule(
+        &mut self,
+        robots: &[Robot],
+        a: usize,
+        b: usize,
+        t: u64,
+        cfg: &SimConfig,
+        how: Closing,
+    ) {
+        let w = &robots[a].windows[b];
+        let next = PendingWindow::new(
+            WindowKind::Window,
+            [a.min(b), a.max(b)],
+            t,
+            w.t_c,
+            is_forced(&robots[a], b, cfg),
+            &w.corridor,
+            &self.geom,
+        );
+        let old = std::mem::replace(self.window(a, b), next);
+        match how {
+            Closing::Met => self.closed.push(old.close_met(t)),
+            Closing::Missed => self.closed.push(old.close(WindowOutcome::Missed, t)),
+            Closing::Replaced => {}
+        }
+    }
+
+    /// Phase 4: each robot's path distance to the corridor of every window that opens now
+    /// (`t = t_c − δ`), on its own belief.
+    fn measure_openings(&mut self, v: &TrialView<'_, '_>) {
+        let t = v.t;
+        for a in 0..self.n {
+            for b in a + 1..self.n {
+                let k = pair_index(a, b, self.n);
+                if t + self.lookahead_steps != self.pending[k].t_c() {
+                    continue;
+                }
+                let corridor = &v.robots[a].windows[b].corridor;
+                if corridor.is_empty() {
+                    continue;
+                }
+                let field = self.field.get_or_insert_with(|| DistanceField::new(&self.geom));
+                for r in [&v.robots[a], &v.robots[b]] {
+                    let belief = &r.belief;
+                    field.compute(|i| belief.at(i) == Belief::Free, &[r.pos], None);
+                    let d = corridor.iter().map(|&c| field.cells_at(c)).fold(f64::INFINITY, f64::min);
+                    self.pending[k].robot(r.id).dist_at_open_m =
+                        d.is_finite().then(|| d * self.geom.resolution_m());
+                }
+            }
+        }
+    }
+
+    /// After `before_plan`: a robot that keeps serving one window (on its way, or waiting)
+    /// serves it instead of every other window open now.
+    fn note_serving(&mut self, v: &TrialView<'_, '_>, i: usize) {
+        let r = &v.robots[i];
+        let serving = match (r.wait, r.target.map(|x| x.kind)) {
+            (Some(Wait { teammate: Some(k), .. }), _) => k,
+            (None, Some(TargetKind::Detour { teammate } | TargetKind::CommPoint { teammate })) => {
+                teammate
+            }
+            _ => return,
+        };
+        self.note_other_windows(v, i, serving);
+    }
+
+    /// Robot `i` serves its window with `serving`: every other window of `i` open now is
+    /// served by another window.
+    fn note_other_windows(&mut self, v: &TrialView<'_, '_>, i: usize, serving: usize) {
+        let r = &v.robots[i];
+        for j in 0..self.n {
+            if j != i && j != serving && is_open(r, j, v.t, v.p.speed_cells, v.p.cfg) {
+                self.window(i, j).reasons(i).other_window = true;
+            }
+        }
+    }
+
+    /// Phase 8: waiting and travel of every robot, to the window it served.
+    fn count_effort(&mut self, v: &TrialView<'_, '_>) {
+        for i in 0..self.n {
+            let a = v.activity[i];
+            match (a.wait, a.target.map(|x| x.kind)) {
+                (Some(Wait { teammate: Some(j), .. }), _) => {
+                    self.window(i, j).robot(i).waited_steps += 1;
+                }
+                (None, Some(TargetKind::Detour { teammate: j } | TargetKind::CommPoint { teammate: j })) => {
+                    let r = self.window(i, j).robot(i);
+                    r.travel_steps += 1;
+                    r.travel_new_cells += u64::from(a.new_cells);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The closed records and, closed as open at the end, the pending ones.
+    fn records(&self, end_step: u64) -> Vec<WindowRecord> {
+        let mut out = self.closed.clone();
+        out.extend(self.pending.iter().map(|p| p.clone().close(WindowOutcome::OpenAtEnd, end_step)));
+        out
     }
 }
 
@@ -102,9 +289,10 @@ fn release(r: &mut Robot, j: usize) {
 }
 
 /// Phase 3 for MACE: subteam `group` is in contact at step `t`.
-fn on_contact(v: &mut TrialView<'_, '_>, group: &[usize], map_changed: bool) {
+fn on_contact(v: &mut TrialView<'_, '_>, log: &mut WindowLog, group: &[usize], map_changed: bool) {
     let t = v.t;
     let cfg = v.p.cfg;
+    let mut rescheduled = Vec::new();
     for (ia, &a) in group.iter().enumerate() {
         for &b in &group[ia + 1..] {
             let w = &v.robots[a].windows[b];
@@ -128,11 +316,19 @@ fn on_contact(v: &mut TrialView<'_, '_>, group: &[usize], map_changed: bool) {
                     w.reached = false;
                     release(r, other);
                 }
+                rescheduled.push((a, b, open));
             }
         }
     }
     if map_changed {
         update_corridors(v, group);
+    }
+    for (a, b, open) in rescheduled {
+        if open && log.window(a, b).forced() {
+            v.comm.forced_rendezvous += 1;
+        }
+        let how = if open { Closing::Met } else { Closing::Replaced };
+        log.reschedule(v.robots, a, b, t, cfg, how);
     }
 }
 
@@ -232,7 +428,7 @@ fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
 
 /// Phase 4 for MACE: windows that passed without contact are missed. Both robots of a pair
 /// apply the same rule to the same values; events are counted once per pair.
-fn close_windows(v: &mut TrialView<'_, '_>) {
+fn close_windows(v: &mut TrialView<'_, '_>, log: &mut WindowLog) {
     let t = v.t;
     let cfg = v.p.cfg;
     let n = v.robots.len();
@@ -265,9 +461,12 @@ fn close_windows(v: &mut TrialView<'_, '_>) {
                 v.comm.windows_missed += 1;
                 v.events.push(Event::WindowMissed { a: i, b: j, missed });
                 if missed == cfg.windows.missed_limit + pair_index(i, j, n) as u32 {
-                    v.comm.forced_rendezvous += 1;
                     v.events.push(Event::ForcedRendezvous { a: i, b: j });
                 }
+                if log.window(i, j).forced() {
+                    v.comm.forced_rendezvous += 1;
+                }
+                log.reschedule(v.robots, i, j, t, cfg, Closing::Missed);
             }
         }
     }
@@ -327,7 +526,7 @@ fn start_waiting(r: &mut Robot, j: usize, cfg: &SimConfig) {
 
 /// Phase 5 for MACE: a comm-aware target when a window is within `δ` and a route fits,
 /// otherwise default exploration.
-fn plan(v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
+fn plan(v: &mut TrialView<'_, '_>, log: &mut WindowLog, i: usize) -> Option<Route> {
     let t = v.t;
     let cfg = v.p.cfg;
     let speed = v.p.speed_cells;
@@ -357,10 +556,15 @@ fn plan(v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
         v.ws.frontiers.clear();
     }
     measure_corridors(&mut v.robots[i], v.ws, t);
-    for &(_, _, _, j) in &open {
+    for (k, &(_, _, _, j)) in open.iter().enumerate() {
         if let Some(route) = detour(v, i, j) {
+            log.window(i, j).pursue(i);
+            for &(_, _, _, later) in &open[k + 1..] {
+                log.window(i, later).reasons(i).other_window = true;
+            }
             return Some(route);
         }
+        log.window(i, j).reasons(i).no_route = true;
     }
     let r = &mut v.robots[i];
     if !has_frontiers {
@@ -595,7 +799,8 @@ mod tests {
         r.windows[1].t_c = v.t + budget_steps;
         r.windows[1].corridor = corridor;
         r.clear_target();
-        plan(&mut v, 0).map(|route| route.target())
+        let mut log = WindowLog::new(&cfg, truth.geometry());
+        plan(&mut v, &mut log, 0).map(|route| route.target())
     }
 
     #[test]

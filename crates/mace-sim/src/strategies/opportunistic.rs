@@ -9,7 +9,8 @@ pub(crate) const INFO: StrategyInfo = StrategyInfo {
     name: "opportunistic",
     label: "Opportunistic",
     description: "default exploration only; exchange whenever in communication",
-    build: |_| Box::new(Opportunistic),
+    records_windows: false,
+    build: |_, _| Box::new(Opportunistic),
 };
 
 /// Opportunistic's hooks: all defaults.

@@ -16,7 +16,9 @@ use crate::observer::Event;
 use crate::robot::{Meeting, Robot, Target, TargetKind, Wait};
 use crate::strategy::{StrategyHooks, StrategyInfo};
 use crate::view::{Contact, Route, TrialView};
-use mace_core::grid::Belief;
+use crate::windows::{PendingWindow, WindowKind, WindowOutcome, WindowRecord};
+use mace_core::distance_field::DistanceField;
+use mace_core::grid::{Belief, Cell, GridGeometry};
 
 /// The registry entry.
 pub(crate) const INFO: StrategyInfo = StrategyInfo {
@@ -24,11 +26,15 @@ pub(crate) const INFO: StrategyInfo = StrategyInfo {
     label: "Rendezvous",
     description: "whole-team meetings at the frontier centre of mass, every Δc steps of \
                   exploration",
-    build: |_| Box::new(Rendezvous),
+    records_windows: true,
+    build: |config, geom| Box::new(Rendezvous { log: MeetingLog::new(config, geom) }),
 };
 
-/// Rendezvous' hooks. The schedule is the robots' own (`Robot::meeting`, `Robot::wait`).
-struct Rendezvous;
+/// Rendezvous' hooks. The schedule is the robots' own (`Robot::meeting`, `Robot::wait`);
+/// the hooks keep only the meeting records, which no decision reads.
+struct Rendezvous {
+    log: MeetingLog,
+}
 
 impl StrategyHooks for Rendezvous {
     fn wants_regions(&mut self, v: &TrialView<'_, '_>, group: &[usize]) -> bool {
@@ -39,16 +45,22 @@ impl StrategyHooks for Rendezvous {
         // The region update just made leaves every schedule as it was, so the meeting is
         // still due exactly when `wants_regions` said so.
         if contact.regions_updated && meeting_due(v, group) {
-            hold_meeting(v, group);
+            hold_meeting(v, &mut self.log, group);
         }
     }
 
     fn after_contacts(&mut self, v: &mut TrialView<'_, '_>) {
-        check_timeouts(v);
+        check_timeouts(v, &mut self.log);
+        self.log.measure_opening(v);
     }
 
     fn before_plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) {
         before_plan(v, i);
+        if v.robots[i].meeting.is_some_and(|m| m.returning)
+            && let Some(p) = self.log.pending.as_mut()
+        {
+            p.pursue(i);
+        }
     }
 
     fn plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
@@ -58,6 +70,86 @@ impl StrategyHooks for Rendezvous {
     fn on_arrival(&mut self, v: &mut TrialView<'_, '_>, i: usize, target: Target) {
         if target.kind == TargetKind::Meeting {
             start_waiting(&mut v.robots[i], v.p.cfg);
+            if let Some(p) = self.log.pending.as_mut() {
+                p.arrive(i, v.t);
+            }
+        }
+    }
+
+    fn end_of_step(&mut self, v: &mut TrialView<'_, '_>) {
+        let Some(p) = self.log.pending.as_mut() else { return };
+        for (i, a) in v.activity.iter().enumerate() {
+            match (a.wait, a.target.map(|x| x.kind)) {
+                (Some(Wait { teammate: None, .. }), _) => p.robot(i).waited_steps += 1,
+                (None, Some(TargetKind::Meeting)) => {
+                    let r = p.robot(i);
+                    r.travel_steps += 1;
+                    r.travel_new_cells += u64::from(a.new_cells);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn window_records(&self, end_step: u64) -> Vec<WindowRecord> {
+        let mut out = self.log.closed.clone();
+        out.extend(self.log.pending.iter().map(|p| p.clone().close(WindowOutcome::OpenAtEnd, end_step)));
+        out
+    }
+}
+
+/// The record of the meeting now scheduled and of those held or timed out. Its
+/// measurements use their own distance field, so they cannot change a decision.
+struct MeetingLog {
+    /// Team size.
+    n: usize,
+    /// `δ`: distances are measured `δ` steps before the meeting.
+    lookahead_steps: u64,
+    /// The grid (meeting points in metres).
+    geom: GridGeometry,
+    /// The meeting now scheduled (none before the team's first gathering).
+    pending: Option<PendingWindow>,
+    /// Meetings held or timed out, in order.
+    closed: Vec<WindowRecord>,
+    /// Scratch field for the distances at opening, allocated at the first opening.
+    field: Option<DistanceField>,
+}
+
+impl MeetingLog {
+    fn new(cfg: &SimConfig, geom: &GridGeometry) -> Self {
+        Self {
+            n: cfg.team_size,
+            lookahead_steps: cfg.windows.lookahead_steps,
+            geom: *geom,
+            pending: None,
+            closed: Vec::new(),
+            field: None,
+        }
+    }
+
+    /// The team's schedule changed at step `t` to `point` at `at`; the meeting it replaces
+    /// closes as `outcome` (held or timed out).
+    fn reschedule(&mut self, t: u64, point: Cell, at: u64, outcome: WindowOutcome) {
+        let next = PendingWindow::new(WindowKind::Meeting, 0..self.n, t, at, false, &[point], &self.geom);
+        if let Some(old) = self.pending.replace(next) {
+            self.closed.push(if outcome.met() { old.close_met(t) } else { old.close(outcome, t) });
+        }
+    }
+
+    /// Phase 4: each robot's path distance to the meeting point `δ` steps before the
+    /// meeting, on its own belief.
+    fn measure_opening(&mut self, v: &TrialView<'_, '_>) {
+        let Some(p) = self.pending.as_mut() else { return };
+        if v.t + self.lookahead_steps != p.t_c() {
+            return;
+        }
+        let field = self.field.get_or_insert_with(|| DistanceField::new(&self.geom));
+        for r in v.robots.iter() {
+            let Some(m) = r.meeting else { continue };
+            let belief = &r.belief;
+            field.compute(|i| belief.at(i) == Belief::Free, &[r.pos], None);
+            let d = field.cells_at(m.point);
+            p.robot(r.id).dist_at_open_m = d.is_finite().then(|| d * self.geom.resolution_m());
         }
     }
 }
@@ -75,8 +167,9 @@ fn meeting_due(v: &TrialView<'_, '_>, group: &[usize]) -> bool {
 }
 
 /// Holds the meeting of the whole team (after `react::update_regions` assigned regions and
-/// left the frontiers in the workspace) and schedules the next one.
-fn hold_meeting(v: &mut TrialView<'_, '_>, group: &[usize]) {
+/// left the frontiers in the workspace) and schedules the next one. The team's first
+/// gathering (at step 0, where it starts) only makes the first schedule.
+fn hold_meeting(v: &mut TrialView<'_, '_>, log: &mut MeetingLog, group: &[usize]) {
     let t = v.t;
     let cfg = v.p.cfg;
     let leader = group[0];
@@ -133,15 +226,20 @@ fn hold_meeting(v: &mut TrialView<'_, '_>, group: &[usize]) {
             r.clear_target();
         }
     }
-    v.comm.meetings += 1;
+    if log.pending.is_some() {
+        v.comm.meetings += 1;
+    }
+    log.reschedule(t, point, at, WindowOutcome::Met);
     v.events.push(Event::Meeting { point, at });
 }
 
 /// Phase 4 for Rendezvous: a meeting whose timeout passed is moved `Δc + buffer` later, by
 /// every robot at the same step.
-fn check_timeouts(v: &mut TrialView<'_, '_>) {
+fn check_timeouts(v: &mut TrialView<'_, '_>, log: &mut MeetingLog) {
     let t = v.t;
     let cfg = v.p.cfg;
+    // Every robot holds the same schedule, so all of them time out together.
+    let timed_out = v.robots[0].meeting.is_some_and(|m| t > m.at + cfg.windows.meeting_timeout_steps);
     for r in v.robots.iter_mut() {
         let Some(m) = r.meeting.as_mut() else { continue };
         if t > m.at + cfg.windows.meeting_timeout_steps {
@@ -155,7 +253,11 @@ fn check_timeouts(v: &mut TrialView<'_, '_>) {
             }
         }
     }
+    if timed_out && let Some(m) = v.robots[0].meeting {
+        log.reschedule(t, m.point, m.at, WindowOutcome::TimedOut);
+    }
 }
+
 
 /// Before planning: an exploring robot checks whether it must leave for the meeting now.
 /// The cheap check uses its last measured distance plus the distance it may have driven

@@ -1,8 +1,10 @@
-//! The per-trial CSV files of a run directory: `summary.csv` (one row per trial) and
-//! `progress.csv` (coverage every [`PROGRESS_EVERY_STEPS`] steps per trial), their rows as
-//! plain structs, appending as trials end, reading back for `--resume` and `mace merge`, and
-//! the final rewrite in canonical trial order. It does not decide that order (the caller
-//! passes the rows sorted) nor compute statistics.
+//! The per-trial CSV files of a run directory: `summary.csv` (one row per trial),
+//! `progress.csv` (coverage every [`PROGRESS_EVERY_STEPS`] steps per trial) and, in runs with
+//! a strategy that keeps window records, `windows.csv` (one row per MACE window or
+//! Rendezvous meeting); their rows as plain structs, appending as trials end, reading back
+//! for `--resume` and `mace merge`, and the final rewrite in canonical trial order. It does
+//! not decide that order (the caller passes the trials sorted; a trial's windows come in
+//! its own canonical order) nor compute statistics.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting, so a row read back and
 //! written again is the same text: a resumed or merged run reproduces an uninterrupted run's
@@ -11,7 +13,9 @@
 
 use anyhow::{Context as _, bail};
 use mace_core::Cell;
-use mace_sim::{CommStats, Strategy, TrialResult};
+use mace_sim::{
+    CommStats, RobotWindow, Strategy, TrialResult, WhyNot, WindowKind, WindowOutcome, WindowRecord,
+};
 use std::fs::{File, OpenOptions};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -20,11 +24,13 @@ use std::path::{Path, PathBuf};
 pub const SUMMARY_FILE: &str = "summary.csv";
 /// File name of the coverage samples.
 pub const PROGRESS_FILE: &str = "progress.csv";
+/// File name of the window and meeting records.
+pub const WINDOWS_FILE: &str = "windows.csv";
 /// Coverage is sampled at every step that is a multiple of this, and at the final step.
 pub const PROGRESS_EVERY_STEPS: u64 = 10;
 
 /// Columns of `summary.csv`, in order.
-pub const SUMMARY_HEADER: [&str; 25] = [
+pub const SUMMARY_HEADER: [&str; 27] = [
     "map",
     "strategy",
     "seed",
@@ -48,8 +54,35 @@ pub const SUMMARY_HEADER: [&str; 25] = [
     "comm_travel_steps",
     "wait_steps",
     "redundant_cells",
+    "explore_steps",
+    "explore_new_cells",
     "planner_s",
     "wall_s",
+];
+
+/// Columns of `windows.csv`, in order. Per-robot columns (from `dist_at_open_m` to
+/// `travel_new_cells`) hold one value per robot of `robots`, `;`-separated.
+pub const WINDOWS_HEADER: [&str; 20] = [
+    "map",
+    "strategy",
+    "seed",
+    "kind",
+    "robots",
+    "scheduled_step",
+    "t_c",
+    "forced",
+    "corridor_cells",
+    "corridor_x_m",
+    "corridor_y_m",
+    "dist_at_open_m",
+    "pursued",
+    "why_not",
+    "arrived_step",
+    "waited_steps",
+    "travel_steps",
+    "travel_new_cells",
+    "outcome",
+    "closed_step",
 ];
 
 /// Columns of `progress.csv`, in order.
@@ -153,6 +186,8 @@ impl TrialRow {
             c.comm_travel_steps.to_string(),
             c.wait_steps.to_string(),
             c.redundant_cells.to_string(),
+            c.explore_steps.to_string(),
+            c.explore_new_cells.to_string(),
             format!("{:.4}", self.planner_s),
             format!("{:.4}", self.wall_s),
         ]
@@ -214,9 +249,11 @@ impl TrialRow {
                 comm_travel_steps: num(20)?,
                 wait_steps: num(21)?,
                 redundant_cells: num(22)?,
+                explore_steps: num(23)?,
+                explore_new_cells: num(24)?,
             },
-            planner_s: real(23, f(23))?,
-            wall_s: real(24, f(24))?,
+            planner_s: real(25, f(25))?,
+            wall_s: real(26, f(26))?,
         })
     }
 }
@@ -244,34 +281,166 @@ fn progress_record(key: &TrialKey, s: &ProgressSample) -> [String; 6] {
     ]
 }
 
-/// A finished trial: its summary row and coverage samples.
+/// The `windows.csv` row of `w`, a window or meeting of trial `key`.
+fn window_record(key: &TrialKey, w: &WindowRecord) -> Vec<String> {
+    fn join<T>(w: &WindowRecord, f: impl Fn(&RobotWindow) -> T) -> String
+    where
+        T: ToString,
+    {
+        w.robots.iter().map(|r| f(r).to_string()).collect::<Vec<_>>().join(";")
+    }
+    fn opt<T: ToString>(v: Option<T>) -> String {
+        v.map(|x| x.to_string()).unwrap_or_default()
+    }
+    let center = w.corridor_center_m;
+    vec![
+        key.map.clone(),
+        key.strategy.name().to_string(),
+        key.seed.to_string(),
+        w.kind.name().to_string(),
+        join(w, |r| r.robot),
+        w.scheduled_step.to_string(),
+        w.t_c.to_string(),
+        w.forced.to_string(),
+        w.corridor_cells.to_string(),
+        opt(center.map(|c| c[0])),
+        opt(center.map(|c| c[1])),
+        join(w, |r| opt(r.dist_at_open_m)),
+        join(w, |r| r.pursued),
+        join(w, |r| r.why_not.map(WhyNot::name).unwrap_or_default()),
+        join(w, |r| opt(r.arrived_step)),
+        join(w, |r| r.waited_steps),
+        join(w, |r| r.travel_steps),
+        join(w, |r| r.travel_new_cells),
+        w.outcome.name().to_string(),
+        w.closed_step.to_string(),
+    ]
+}
+
+/// Reads a `windows.csv` row back (the inverse of [`window_record`]).
+fn parse_window(rec: &csv::StringRecord) -> Result<(TrialKey, WindowRecord), String> {
+    if rec.len() != WINDOWS_HEADER.len() {
+        return Err(format!("{} fields, expected {}", rec.len(), WINDOWS_HEADER.len()));
+    }
+    let bad = |i: usize, v: &str| format!("{}: `{v}` is not valid", WINDOWS_HEADER[i]);
+    let num = |i: usize| -> Result<u64, String> { rec[i].parse().map_err(|_| bad(i, &rec[i])) };
+    let boolean = |i: usize, v: &str| match v {
+        "true" => Ok(true),
+        "false" => Ok(false),
+        _ => Err(bad(i, v)),
+    };
+    let real = |i: usize, v: &str| -> Result<Option<f64>, String> {
+        if v.is_empty() { Ok(None) } else { v.parse().map(Some).map_err(|_| bad(i, v)) }
+    };
+    let robots: Vec<usize> =
+        rec[4].split(';').map(|v| v.parse().map_err(|_| bad(4, v))).collect::<Result<_, _>>()?;
+    // Column `i` split into one value per robot.
+    let per_robot = |i: usize| -> Result<Vec<&str>, String> {
+        let values: Vec<&str> = rec[i].split(';').collect();
+        if values.len() == robots.len() {
+            Ok(values)
+        } else {
+            Err(format!(
+                "{}: {} values for {} robots",
+                WINDOWS_HEADER[i],
+                values.len(),
+                robots.len()
+            ))
+        }
+    };
+    let (dist, pursued, why) = (per_robot(11)?, per_robot(12)?, per_robot(13)?);
+    let (arrived, waited) = (per_robot(14)?, per_robot(15)?);
+    let (travel, new_cells) = (per_robot(16)?, per_robot(17)?);
+    let count = |i: usize, v: &str| -> Result<u64, String> { v.parse().map_err(|_| bad(i, v)) };
+    let mut per = Vec::with_capacity(robots.len());
+    for (k, &robot) in robots.iter().enumerate() {
+        per.push(RobotWindow {
+            robot,
+            dist_at_open_m: real(11, dist[k])?,
+            pursued: boolean(12, pursued[k])?,
+            why_not: match why[k] {
+                "" => None,
+                v => Some(WhyNot::from_name(v).ok_or_else(|| bad(13, v))?),
+            },
+            arrived_step: match arrived[k] {
+                "" => None,
+                v => Some(count(14, v)?),
+            },
+            waited_steps: count(15, waited[k])?,
+            travel_steps: count(16, travel[k])?,
+            travel_new_cells: count(17, new_cells[k])?,
+        });
+    }
+    let (x, y) = (real(9, &rec[9])?, real(10, &rec[10])?);
+    let key = TrialKey {
+        map: rec[0].to_string(),
+        strategy: rec[1].parse().map_err(|e| format!("strategy: {e}"))?,
+        seed: num(2)?,
+    };
+    let window = WindowRecord {
+        kind: WindowKind::from_name(&rec[3]).ok_or_else(|| bad(3, &rec[3]))?,
+        robots: per,
+        scheduled_step: num(5)?,
+        t_c: num(6)?,
+        forced: boolean(7, &rec[7])?,
+        corridor_cells: num(8)? as usize,
+        corridor_center_m: x.zip(y).map(|(x, y)| [x, y]),
+        outcome: WindowOutcome::from_name(&rec[18]).ok_or_else(|| bad(18, &rec[18]))?,
+        closed_step: num(19)?,
+    };
+    Ok((key, window))
+}
+
+/// A finished trial: its summary row, coverage samples and window records.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrialRecord {
     /// The `summary.csv` row.
     pub row: TrialRow,
     /// The `progress.csv` rows.
     pub progress: Vec<ProgressSample>,
+    /// The `windows.csv` rows, in the trial's canonical order (empty for a strategy that
+    /// keeps none).
+    pub windows: Vec<WindowRecord>,
 }
 
-/// Appends finished trials to `summary.csv` and `progress.csv`, flushing after each trial so
-/// an interrupted run keeps every trial that ended. A trial's progress rows are written
-/// before its summary row: a trial counts as done only once its summary row is complete, and
-/// by then its progress rows are on disk.
+impl TrialRecord {
+    /// The record of a finished trial.
+    pub fn from_result(r: &TrialResult) -> Self {
+        TrialRecord {
+            row: TrialRow::from_result(r),
+            progress: progress_samples(r),
+            windows: r.windows.clone(),
+        }
+    }
+}
+
+/// Whether a run of `strategies` writes `windows.csv`: some strategy keeps window records.
+pub fn has_windows(strategies: &[Strategy]) -> bool {
+    strategies.iter().any(|s| s.records_windows())
+}
+
+/// Appends finished trials to `summary.csv`, `progress.csv` and (when the run has it)
+/// `windows.csv`, flushing after each trial so an interrupted run keeps every trial that
+/// ended. A trial's progress and window rows are written before its summary row: a trial
+/// counts as done only once its summary row is complete, and by then its other rows are on
+/// disk.
 #[derive(Debug)]
 pub struct Appender {
     summary: csv::Writer<File>,
     progress: csv::Writer<File>,
+    windows: Option<csv::Writer<File>>,
     dir: PathBuf,
 }
 
 impl Appender {
-    /// Starts both files in `dir` with `records` already in them (header first), replacing
+    /// Starts the files in `dir` with `records` already in them (header first), replacing
     /// whatever was there through a temporary file, then keeps them open for appending.
+    /// `windows`: whether the run has `windows.csv`.
     ///
     /// # Errors
     /// When a file cannot be written; the error names it.
-    pub fn start(dir: &Path, records: &[&TrialRecord]) -> anyhow::Result<Self> {
-        write_all(dir, records)?;
+    pub fn start(dir: &Path, records: &[&TrialRecord], windows: bool) -> anyhow::Result<Self> {
+        write_all(dir, records, windows)?;
         let open = |name: &str| -> anyhow::Result<csv::Writer<File>> {
             let path = dir.join(name);
             let file = OpenOptions::new()
@@ -283,11 +452,12 @@ impl Appender {
         Ok(Appender {
             summary: open(SUMMARY_FILE)?,
             progress: open(PROGRESS_FILE)?,
+            windows: if windows { Some(open(WINDOWS_FILE)?) } else { None },
             dir: dir.to_path_buf(),
         })
     }
 
-    /// Appends one trial to both files and flushes them.
+    /// Appends one trial to the files and flushes them.
     ///
     /// # Errors
     /// When a file cannot be written; the error names it.
@@ -299,6 +469,16 @@ impl Appender {
                 .with_context(|| format!("{}: cannot append", progress_path()))?;
         }
         self.progress.flush().with_context(|| format!("{}: cannot flush", progress_path()))?;
+        if let Some(w) = self.windows.as_mut() {
+            let windows_path = self.dir.join(WINDOWS_FILE);
+            (|| -> anyhow::Result<()> {
+                for win in &record.windows {
+                    w.write_record(window_record(&record.row.key, win))?;
+                }
+                Ok(w.flush()?)
+            })()
+            .with_context(|| format!("{}: cannot append", windows_path.display()))?;
+        }
         let summary_path = self.dir.join(SUMMARY_FILE);
         self.summary
             .write_record(record.row.to_record())
@@ -307,13 +487,14 @@ impl Appender {
     }
 }
 
-/// Writes `summary.csv` and `progress.csv` in `dir` with exactly `records`, in the order
-/// given, each through a temporary file renamed over the old one (so a reader never sees a
-/// half-written file and an interruption keeps the previous version).
+/// Writes `summary.csv`, `progress.csv` and, when `windows`, `windows.csv` in `dir` with
+/// exactly `records`, in the order given, each through a temporary file renamed over the
+/// old one (so a reader never sees a half-written file and an interruption keeps the
+/// previous version).
 ///
 /// # Errors
 /// When a file cannot be written or renamed; the error names it.
-pub fn write_all(dir: &Path, records: &[&TrialRecord]) -> anyhow::Result<()> {
+pub fn write_all(dir: &Path, records: &[&TrialRecord], windows: bool) -> anyhow::Result<()> {
     write_atomically(&dir.join(SUMMARY_FILE), |w| {
         w.write_record(SUMMARY_HEADER)?;
         for r in records {
@@ -329,7 +510,19 @@ pub fn write_all(dir: &Path, records: &[&TrialRecord]) -> anyhow::Result<()> {
             }
         }
         Ok(())
-    })
+    })?;
+    if windows {
+        write_atomically(&dir.join(WINDOWS_FILE), |w| {
+            w.write_record(WINDOWS_HEADER)?;
+            for r in records {
+                for win in &r.windows {
+                    w.write_record(window_record(&r.row.key, win))?;
+                }
+            }
+            Ok(())
+        })?;
+    }
+    Ok(())
 }
 
 /// Writes a CSV file at `path` through `<path>.tmp` and a rename.
@@ -424,6 +617,22 @@ pub fn read_progress(dir: &Path) -> anyhow::Result<Vec<(TrialKey, ProgressSample
     Ok(out)
 }
 
+/// Reads the complete rows of `dir/windows.csv` as `(trial, window)` pairs, in file order (a
+/// missing file has none).
+///
+/// # Errors
+/// As [`read_summary`].
+pub fn read_windows(dir: &Path) -> anyhow::Result<Vec<(TrialKey, WindowRecord)>> {
+    let path = dir.join(WINDOWS_FILE);
+    let Some(bytes) = complete_lines(&path)? else { return Ok(Vec::new()) };
+    let shown = path.display();
+    let mut out = Vec::new();
+    for (line, rec) in records(&bytes, &WINDOWS_HEADER, &path)? {
+        out.push(parse_window(&rec).map_err(|e| anyhow::anyhow!("{shown}: line {line}: {e}"))?);
+    }
+    Ok(out)
+}
+
 /// The records after the header, with their line numbers; the header must be `header`.
 fn records(
     bytes: &[u8],
@@ -482,6 +691,50 @@ mod tests {
         }
     }
 
+    fn window(seed: u64) -> WindowRecord {
+        let robot = |robot: usize, pursued: bool| RobotWindow {
+            robot,
+            dist_at_open_m: pursued.then_some(12.5 + seed as f64 / 3.0),
+            pursued,
+            why_not: (!pursued).then_some(WhyNot::NoRoute),
+            arrived_step: pursued.then_some(90),
+            waited_steps: 4,
+            travel_steps: 30,
+            travel_new_cells: 7,
+        };
+        WindowRecord {
+            kind: WindowKind::Window,
+            robots: vec![robot(0, true), robot(2, false)],
+            scheduled_step: 10,
+            t_c: 100 + seed,
+            forced: seed % 2 == 1,
+            corridor_cells: 3,
+            corridor_center_m: Some([1.0 / 3.0, -2.25]),
+            outcome: WindowOutcome::MetOnePursuing,
+            closed_step: 95,
+        }
+    }
+
+    #[test]
+    fn window_rows_round_trip_through_text() {
+        let key = row(3).key;
+        for w in [window(1), window(2), WindowRecord { corridor_center_m: None, ..window(0) }] {
+            let rec = csv::StringRecord::from(window_record(&key, &w));
+            assert_eq!(rec.len(), WINDOWS_HEADER.len());
+            let (k, back) = parse_window(&rec).unwrap();
+            assert_eq!((k, &back), (key.clone(), &w));
+            assert_eq!(window_record(&key, &back), window_record(&key, &w));
+        }
+        let text = window_record(&key, &window(1));
+        assert_eq!(text[4], "0;2");
+        assert_eq!(text[13], ";no_route", "empty when pursued");
+        assert_eq!(text[14], "90;", "empty when it never arrived");
+        let mut bad = text.clone();
+        bad[12] = "true".into();
+        let e = parse_window(&csv::StringRecord::from(bad)).unwrap_err();
+        assert!(e.starts_with("pursued: 1 values for 2 robots"), "{e}");
+    }
+
     #[test]
     fn rows_round_trip_through_text() {
         let r = row(7);
@@ -511,9 +764,10 @@ mod tests {
             .map(|s| TrialRecord {
                 row: row(s),
                 progress: vec![ProgressSample { step: 10, global: 0.5, shared: 0.25 }],
+                windows: vec![window(s)],
             })
             .collect();
-        let mut app = Appender::start(&dir, &[&records[0]]).unwrap();
+        let mut app = Appender::start(&dir, &[&records[0]], true).unwrap();
         app.append(&records[1]).unwrap();
         drop(app);
         // Half a row, as a killed run leaves it.
@@ -523,11 +777,14 @@ mod tests {
         assert_eq!(rows.iter().map(|(_, r)| r.key.seed).collect::<Vec<_>>(), [0, 1]);
         assert_eq!(rows[1].0, 3, "line numbers count the header");
         assert_eq!(read_progress(&dir).unwrap().len(), 2);
-        let mut app = Appender::start(&dir, &[&records[0], &records[1]]).unwrap();
+        assert_eq!(read_windows(&dir).unwrap().len(), 2);
+        let mut app = Appender::start(&dir, &[&records[0], &records[1]], true).unwrap();
         app.append(&records[2]).unwrap();
         let rows = read_summary(&dir).unwrap();
         assert_eq!(rows.len(), 3);
         assert_eq!(rows[2].1, records[2].row);
+        let windows = read_windows(&dir).unwrap();
+        assert_eq!(windows[2], (records[2].row.key.clone(), records[2].windows[0].clone()));
         std::fs::write(dir.join(SUMMARY_FILE), "a,b\n").unwrap();
         let e = read_summary(&dir).unwrap_err();
         assert!(format!("{e:#}").contains("line 1: not a mace"), "{e:#}");
@@ -547,13 +804,14 @@ mod tests {
             shared_coverage: 1.0,
             distance_m: vec![],
             comm: CommStats::default(),
-            progress: (1..=23)
+            progress: (0..=23)
                 .map(|s| mace_sim::StepRecord { step: s, global: 0.0, shared: 0.0 })
                 .collect(),
+            windows: Vec::new(),
             planner_s: 0.0,
             wall_s: 0.0,
         };
         let steps: Vec<u64> = progress_samples(&result).iter().map(|s| s.step).collect();
-        assert_eq!(steps, [10, 20, 23]);
+        assert_eq!(steps, [0, 10, 20, 23]);
     }
 }

@@ -15,8 +15,11 @@ use std::str::FromStr;
 /// File name of the manifest in a run directory.
 pub const MANIFEST_FILE: &str = "run.yaml";
 
-/// Version of the manifest layout; bumped when fields change meaning.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version of the run-directory layout; bumped when manifest fields change meaning or the
+/// CSVs change columns (2: `summary.csv` gained `explore_steps`, `explore_new_cells`, the
+/// counters got their `windows.csv` definitions, `progress.csv` a step-0 row, and
+/// `windows.csv` appeared).
+pub const FORMAT_VERSION: u32 = 2;
 
 /// How much each trial's MCAP log holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]

@@ -5,7 +5,8 @@
 //! |------------------------------------|-------------------------------------------------------|
 //! | `run.yaml`                         | the resolved parameters and the command (`manifest`)  |
 //! | `summary.csv`                      | one row per trial, appended as each trial ends        |
-//! | `progress.csv`                     | coverage every 10 steps and at the end, per trial     |
+//! | `progress.csv`                     | coverage at step 0, every 10 steps and at the end     |
+//! | `windows.csv`                      | one row per MACE window / Rendezvous meeting          |
 //! | `aggregate.csv`                    | finish-step statistics per map and strategy           |
 //! | `plots/{finish_steps,coverage}_<map>.{png,svg}` | the paper's Figs. 3 and 4 per map        |
 //! | `trials/[<map>/]<strategy>-seed<k>.mcap` | one Foxglove log per trial (`--log`)            |
@@ -27,7 +28,7 @@ use crate::configload;
 use crate::error::{BadInputExt as _, bad_input};
 use crate::mapload;
 use anyhow::Context as _;
-use csv_out::{Appender, TrialKey, TrialRecord, TrialRow, progress_samples};
+use csv_out::{Appender, TrialKey, TrialRecord};
 use indicatif::{ProgressBar, ProgressStyle};
 use mace_core::TruthGrid;
 use mace_sim::{Strategy, Trial, TrialSpec, trial_specs};
@@ -392,7 +393,7 @@ fn run_trial(plan: &RunPlan, dir: &Path, spec: &TrialSpec) -> anyhow::Result<Tri
         log.finish()?;
         result
     };
-    Ok(TrialRecord { row: TrialRow::from_result(&result), progress: progress_samples(&result) })
+    Ok(TrialRecord::from_result(&result))
 }
 
 /// Reports trials as they end: a progress bar with ETA on a terminal, one line per trial
@@ -465,7 +466,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     let specs = plan.specs();
     let done_in_order: Vec<&TrialRecord> =
         specs.iter().filter_map(|s| done.get(&plan.key(s))).collect();
-    let mut appender = Appender::start(&dir, &done_in_order)?;
+    let mut appender =
+        Appender::start(&dir, &done_in_order, csv_out::has_windows(&plan.strategies))?;
     let todo: Vec<TrialSpec> =
         specs.iter().filter(|s| !done.contains_key(&plan.key(s))).copied().collect();
     if plan.log != LogDetail::None {
@@ -542,7 +544,7 @@ pub fn finish_outputs(
     records: &[&TrialRecord],
     out: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    csv_out::write_all(dir, records)?;
+    csv_out::write_all(dir, records, csv_out::has_windows(strategies))?;
     let stats = report::finish_stats(maps, strategies, records);
     report::write_aggregate(dir, &stats)?;
     report::write_plots(dir, &stats, records)?;

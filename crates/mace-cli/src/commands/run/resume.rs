@@ -1,7 +1,8 @@
 //! `mace run --resume`: rebuilds the plan of an interrupted run directory from its
 //! `run.yaml`, checks the command's parameters against it (each one given must match, each
 //! one left out is taken from the file), and reads back the trials `summary.csv` already
-//! holds (a truncated last line is ignored), so only the missing trials run. It writes
+//! holds with their `progress.csv` and `windows.csv` rows (a truncated last line is
+//! ignored), so only the missing trials run. It writes
 //! nothing; the caller rewrites the CSVs without the partial lines before appending.
 
 use super::csv_out::{self, TrialKey, TrialRecord};
@@ -154,12 +155,21 @@ pub fn read_done(
                 row.key
             )));
         }
-        done.insert(row.key.clone(), TrialRecord { row, progress: Vec::new() });
+        done.insert(
+            row.key.clone(),
+            TrialRecord { row, progress: Vec::new(), windows: Vec::new() },
+        );
     }
-    // Progress rows of trials without a summary row belong to trials that were cut off.
+    // Progress and window rows of trials without a summary row belong to trials that were
+    // cut off.
     for (key, sample) in csv_out::read_progress(dir).map_err(|e| bad_input(format!("{e:#}")))? {
         if let Some(record) = done.get_mut(&key) {
             record.progress.push(sample);
+        }
+    }
+    for (key, window) in csv_out::read_windows(dir).map_err(|e| bad_input(format!("{e:#}")))? {
+        if let Some(record) = done.get_mut(&key) {
+            record.windows.push(window);
         }
     }
     Ok(done)
