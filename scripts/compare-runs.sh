@@ -32,15 +32,28 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 target=$(pwd)/target
 
+# Both builds share the target directory and compile to the same file names, so each must
+# find its sources newer than the other's outputs: the base is extracted with fresh mtimes
+# (tar -m), the working tree's crates are touched, and each binary is checked to be new.
+build() { # build SIDE MANIFEST
+  local stamp="$out/.build-$1"
+  touch "$stamp"
+  sleep 1
+  cargo build --release --quiet --manifest-path "$2" --target-dir "$target" -p mace-cli
+  if [ ! "$target/release/mace" -nt "$stamp" ]; then
+    echo "the $1 binary was not rebuilt" >&2
+    exit 1
+  fi
+  cp "$target/release/mace" "$out/mace-$1"
+}
 echo "== building $base_rev ($(git rev-parse --short "$base_rev"))"
 rm -rf "$out/base-src" "$out/base" "$out/head"
 mkdir -p "$out/base-src"
-git archive "$base_rev" | tar -x -C "$out/base-src"
-cargo build --release --quiet --manifest-path "$out/base-src/Cargo.toml" --target-dir "$target" -p mace-cli
-cp "$target/release/mace" "$out/mace-base"
+git archive "$base_rev" | tar -x -m -C "$out/base-src"
+build base "$out/base-src/Cargo.toml"
 echo "== building the working tree"
-cargo build --release --quiet -p mace-cli
-cp "$target/release/mace" "$out/mace-head"
+find crates benches -name '*.rs' -exec touch {} +
+build head Cargo.toml
 
 for side in base head; do
   echo "== mace run ${run_args[*]} ($side)"
