@@ -13,10 +13,12 @@
 //!   mandatory meetings at the same miss count. After [`FORCED_ATTEMPTS`] failed mandatory
 //!   meetings the pair drops its corridor until it next meets.
 //!
-//! When a robot needs a target and a window is within `δ`, it takes the teammate it has been
-//! out of contact with longest and solves the budgeted orienteering problem from its position
-//! through frontiers to a sink of `C_ij` within `B = t_c − t`; the route's first waypoint
-//! becomes its target, and it re-solves after each frontier (receding horizon).
+//! When a robot needs a target and a window is within `δ` (`t > t_c − δ`), it takes the
+//! teammate it has been out of contact with longest and solves the budgeted orienteering
+//! problem from its position through frontiers to a sink of `C_ij` within `B = t_c − t`; the
+//! route's first waypoint becomes its target, and it re-solves after each frontier (receding
+//! horizon). A robot on a default-exploration target drops it once, at the step a window
+//! opens, so that it reconsiders with the window in mind.
 
 use crate::config::SimConfig;
 use crate::explore;
@@ -475,15 +477,16 @@ fn close_windows(v: &mut TrialView<'_, '_>, log: &mut WindowLog) {
 /// Steps of margin a mandatory rendezvous keeps when it departs just in time.
 const DEPARTURE_MARGIN_STEPS: f64 = 2.0;
 
-/// Whether the window with `j` is open for planning at `t`: within the lookahead `δ`, or,
-/// for a mandatory rendezvous, when the corridor is so far that the robot must leave now to
-/// be there by `t_c` (its last measured distance plus what it may have driven since).
+/// Whether the window with `j` is open for planning at `t`: within the lookahead,
+/// `t > t_c − δ` (Algorithm 1), or, for a mandatory rendezvous, when the corridor is so far
+/// that the robot must leave now to be there by `t_c` (its last measured distance plus what
+/// it may have driven since).
 fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bool {
     let w = &r.windows[j];
     if w.corridor.is_empty() {
         return false;
     }
-    if t + cfg.windows.lookahead_steps > w.t_c {
+    if within_lookahead(w.t_c, t, cfg) {
         return true;
     }
     is_forced(r, j, cfg) && {
@@ -492,9 +495,20 @@ fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bo
     }
 }
 
+/// `t > t_c − δ`: the window at `t_c` is within the lookahead at `t`.
+fn within_lookahead(t_c: u64, t: u64, cfg: &SimConfig) -> bool {
+    t + cfg.windows.lookahead_steps > t_c
+}
+
+/// `t = t_c − δ + 1`: the first step of [`within_lookahead`], the one step at which an
+/// unforced window opens for planning.
+fn opens_now(t_c: u64, t: u64, cfg: &SimConfig) -> bool {
+    t + cfg.windows.lookahead_steps == t_c + 1
+}
+
 /// Before planning: a window that opens now (or a mandatory one that must be left for now)
-/// interrupts a default target so the robot reconsiders with the window in mind; an expired
-/// wait ends.
+/// interrupts a default target, so the robot reconsiders once with the window in mind; an
+/// expired wait ends.
 fn before_plan(v: &mut TrialView<'_, '_>, i: usize) {
     let t = v.t;
     let cfg = v.p.cfg;
@@ -508,7 +522,7 @@ fn before_plan(v: &mut TrialView<'_, '_>, i: usize) {
             let w = &r.windows[j];
             j != i
                 && !w.pursued
-                && (t + cfg.windows.lookahead_steps == w.t_c || is_forced(r, j, cfg))
+                && (opens_now(w.t_c, t, cfg) || is_forced(r, j, cfg))
                 && is_open(r, j, t, speed, cfg)
         });
         if interrupt {
@@ -827,6 +841,48 @@ mod tests {
         let t = scenario(&truth, vec![Cell::new(30, 3)], 17).unwrap();
         assert_eq!(t.kind, TargetKind::CommPoint { teammate: 1 }, "{t:?}");
         assert_eq!(t.cell, Cell::new(30, 3));
+    }
+
+    /// Issue 11: the interrupt asked for `t + δ == t_c` while a window is open for planning
+    /// only once `t + δ > t_c`, so a robot on a default target never reconsidered when an
+    /// unforced window opened. It must reconsider at the step the window opens, and only
+    /// then.
+    #[test]
+    fn interrupt_fires_when_an_unforced_window_opens() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        let cfg = SimConfig {
+            team_size: 2,
+            lidar_range_m: 3.0,
+            windows: WindowConfig {
+                interval_steps: 100,
+                lookahead_steps: 60,
+                ..WindowConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let delta = cfg.windows.lookahead_steps;
+        let interrupted = |t_c_ahead: u64| {
+            let mut trial =
+                Trial::new("room", &truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
+            let (_, mut v) = trial.split();
+            v.t = 10;
+            let r = &mut v.robots[0];
+            r.set_target(
+                Target { cell: Cell::new(12, 2), kind: TargetKind::Frontier },
+                &[Cell::new(10, 2), Cell::new(11, 2), Cell::new(12, 2)],
+            );
+            let w = &mut r.windows[1];
+            w.t_c = v.t + t_c_ahead;
+            w.corridor = vec![Cell::new(60, 2)];
+            assert!(!is_forced(&v.robots[0], 1, &cfg));
+            let open = is_open(&v.robots[0], 1, v.t, v.p.speed_cells, &cfg);
+            before_plan(&mut v, 0);
+            (open, v.robots[0].target.is_none())
+        };
+        // At t the window is open once t + δ > t_c.
+        assert_eq!(interrupted(delta - 1), (true, true), "the window opens now: reconsider");
+        assert_eq!(interrupted(delta), (false, false), "not open yet");
+        assert_eq!(interrupted(delta - 2), (true, false), "open since the last step: once only");
     }
 
     #[test]
