@@ -43,13 +43,21 @@ pub(crate) const INFO: StrategyInfo = StrategyInfo {
     description: "communication windows, orienteering detours, waiting, mandatory rendezvous \
                   (the paper's MACE)",
     records_windows: true,
-    build: |config, geom| Box::new(Mace { log: WindowLog::new(config, geom) }),
+    build: |config, geom| Box::new(Mace::new(config, geom)),
 };
 
 /// MACE's hooks. Its schedules are the robots' own (`Robot::windows`, `Robot::wait`); the
-/// hooks keep only the window records, which no decision reads.
-struct Mace {
+/// hooks keep only the window records, which no decision reads. A variant of MACE in a
+/// sibling file can hold one and forward the hooks it does not change.
+pub(super) struct Mace {
     log: WindowLog,
+}
+
+impl Mace {
+    /// The hooks of one trial with `cfg` on a grid of `geom`.
+    pub(super) fn new(cfg: &SimConfig, geom: &GridGeometry) -> Self {
+        Self { log: WindowLog::new(cfg, geom) }
+    }
 }
 
 impl StrategyHooks for Mace {
