@@ -16,8 +16,8 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// File name of the window records in a run directory.
-pub const WINDOWS_FILE: &str = "windows.csv";
+/// File name of the window records in a run directory (written by `csv_out`).
+pub use crate::commands::run::csv_out::WINDOWS_FILE;
 
 /// Whether a row is a pair's window or a team meeting.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

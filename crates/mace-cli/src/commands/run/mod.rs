@@ -5,7 +5,8 @@
 //! |------------------------------------|-------------------------------------------------------|
 //! | `run.yaml`                         | the resolved parameters and the command (`manifest`)  |
 //! | `summary.csv`                      | one row per trial, appended as each trial ends        |
-//! | `progress.csv`                     | coverage every 10 steps and at the end, per trial     |
+//! | `progress.csv`                     | coverage at step 0, every 10 steps and at the end     |
+//! | `windows.csv`                      | one row per MACE window / Rendezvous meeting          |
 //! | `aggregate.csv`                    | finish-step statistics per map and strategy           |
 //! | `plots/{finish_steps,coverage}_<map>.{png,svg}` | the paper's Figs. 3 and 4 per map        |
 //! | `trials/[<map>/]<strategy>-seed<k>.mcap` | one Foxglove log per trial (`--log`)            |
@@ -27,7 +28,7 @@ use crate::configload;
 use crate::error::{BadInputExt as _, bad_input};
 use crate::mapload;
 use anyhow::Context as _;
-use csv_out::{Appender, TrialKey, TrialRecord, TrialRow, progress_samples};
+use csv_out::{Appender, TrialKey, TrialRecord};
 use indicatif::{ProgressBar, ProgressStyle};
 use mace_core::TruthGrid;
 use mace_sim::{Strategy, Trial, TrialSpec, trial_specs};
@@ -54,8 +55,8 @@ pub struct Args {
     /// Seeds per map and strategy: `seed_base .. seed_base + N` [default: 20].
     #[arg(long, value_name = "N")]
     pub seeds: Option<u64>,
-    /// Strategies, comma-separated (mace, rendezvous, opportunistic) or `all` [default: all].
-    #[arg(long, value_name = "LIST")]
+    /// Strategies, comma-separated, or `all` (the paper's three) [default: all].
+    #[arg(long, value_name = "LIST", long_help = strategy_help())]
     pub strategy: Option<String>,
     /// Config for every map (YAML, see docs/config.md) [default: the shipped map's own
     /// config, or the defaults scaled to the map's size].
@@ -97,7 +98,7 @@ pub struct PlanMap {
 pub struct RunPlan {
     /// The maps, in canonical order.
     pub maps: Vec<PlanMap>,
-    /// The strategies, in canonical order ([`Strategy::ALL`] order).
+    /// The strategies, in canonical order (registry order).
     pub strategies: Vec<Strategy>,
     /// First seed.
     pub seed_base: u64,
@@ -162,8 +163,22 @@ impl RunPlan {
     }
 }
 
-/// Parses `--strategy`: a comma-separated list or `all`, returned deduplicated in
-/// [`Strategy::ALL`] order (the canonical order, however the list was typed).
+/// `--strategy`'s long help: every registered strategy with its description.
+fn strategy_help() -> String {
+    let mut help = String::from(
+        "Strategies, comma-separated: any registered name below, or `all` for the paper's \
+         three (mace, rendezvous, opportunistic) [default: all]. Trials and reports follow \
+         the order below, however the list is typed.\n",
+    );
+    for s in Strategy::registered() {
+        help.push_str(&format!("\n  {:<15} {}", s.name(), s.description()));
+    }
+    help
+}
+
+/// Parses `--strategy`: a comma-separated list of registered names, or `all` (the paper's
+/// three, [`Strategy::ALL`]), returned deduplicated in registry order (the canonical order,
+/// however the list was typed).
 ///
 /// # Errors
 /// Bad input for an unknown name or an empty list.
@@ -178,7 +193,9 @@ pub fn parse_strategies(list: &str) -> anyhow::Result<Vec<Strategy>> {
     if picked.is_empty() {
         return Err(bad_input("--strategy: empty list (give names or `all`)"));
     }
-    Ok(Strategy::ALL.into_iter().filter(|s| picked.contains(s)).collect())
+    picked.sort_unstable();
+    picked.dedup();
+    Ok(picked)
 }
 
 /// Parses `--shard`.
@@ -376,7 +393,7 @@ fn run_trial(plan: &RunPlan, dir: &Path, spec: &TrialSpec) -> anyhow::Result<Tri
         log.finish()?;
         result
     };
-    Ok(TrialRecord { row: TrialRow::from_result(&result), progress: progress_samples(&result) })
+    Ok(TrialRecord::from_result(&result))
 }
 
 /// Reports trials as they end: a progress bar with ETA on a terminal, one line per trial
@@ -449,7 +466,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     let specs = plan.specs();
     let done_in_order: Vec<&TrialRecord> =
         specs.iter().filter_map(|s| done.get(&plan.key(s))).collect();
-    let mut appender = Appender::start(&dir, &done_in_order)?;
+    let mut appender =
+        Appender::start(&dir, &done_in_order, csv_out::has_windows(&plan.strategies))?;
     let todo: Vec<TrialSpec> =
         specs.iter().filter(|s| !done.contains_key(&plan.key(s))).copied().collect();
     if plan.log != LogDetail::None {
@@ -526,7 +544,7 @@ pub fn finish_outputs(
     records: &[&TrialRecord],
     out: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    csv_out::write_all(dir, records)?;
+    csv_out::write_all(dir, records, csv_out::has_windows(strategies))?;
     let stats = report::finish_stats(maps, strategies, records);
     report::write_aggregate(dir, &stats)?;
     report::write_plots(dir, &stats, records)?;

@@ -98,11 +98,7 @@ pub const COMPARISONS_HEADER: [&str; 27] = [
 
 /// The label of a strategy in tables and figures.
 pub fn label(s: Strategy) -> &'static str {
-    match s {
-        Strategy::Mace => "MACE",
-        Strategy::Rendezvous => "Rendezvous",
-        Strategy::Opportunistic => "Opportunistic",
-    }
+    s.label()
 }
 
 /// Finish statistics of one map, and the paired comparison of every ordered pair of its
@@ -532,6 +528,7 @@ pub(crate) mod tests {
                 ProgressSample { step: 0, global: 0.1, shared: 0.05 },
                 ProgressSample { step: steps, global: 1.0, shared: 0.99 },
             ],
+            windows: Vec::new(),
         }
     }
 

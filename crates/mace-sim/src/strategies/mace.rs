@@ -13,23 +13,257 @@
 //!   mandatory meetings at the same miss count. After [`FORCED_ATTEMPTS`] failed mandatory
 //!   meetings the pair drops its corridor until it next meets.
 //!
-//! When a robot needs a target and a window is within `δ`, it takes the teammate it has been
-//! out of contact with longest and solves the budgeted orienteering problem from its position
-//! through frontiers to a sink of `C_ij` within `B = t_c − t`; the route's first waypoint
-//! becomes its target, and it re-solves after each frontier (receding horizon).
+//! When a robot needs a target and a window is within `δ` (`t > t_c − δ`), it takes the
+//! teammate it has been out of contact with longest and solves the budgeted orienteering
+//! problem from its position through frontiers to a sink of `C_ij` within `B = t_c − t`; the
+//! route's first waypoint becomes its target, and it re-solves after each frontier (receding
+//! horizon). A robot on a default-exploration target drops it once, at the step a window
+//! opens, so that it reconsiders with the window in mind.
 
 use crate::config::SimConfig;
 use crate::explore;
 use crate::observer::Event;
 use crate::robot::{Robot, Target, TargetKind, Wait};
-use crate::trial::Trial;
+use crate::strategy::{StrategyHooks, StrategyInfo};
+use crate::view::{Contact, Route, TrialView};
+use crate::windows::{PendingWindow, WindowKind, WindowOutcome, WindowRecord};
 use crate::workspace::Workspace;
 use mace_core::corridor::{
     CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points,
 };
-use mace_core::grid::{Belief, Cell};
+use mace_core::distance_field::DistanceField;
+use mace_core::grid::{Belief, Cell, GridGeometry};
 use mace_core::orienteering::{RouteKind, SolveOptions, VopInstance};
 use mace_core::planning_graph::PlanningGraph;
+
+/// The registry entry.
+pub(crate) const INFO: StrategyInfo = StrategyInfo {
+    name: "mace",
+    label: "MACE",
+    description: "communication windows, orienteering detours, waiting, mandatory rendezvous \
+                  (the paper's MACE)",
+    records_windows: true,
+    build: |config, geom| Box::new(Mace::new(config, geom)),
+};
+
+/// MACE's hooks. Its schedules are the robots' own (`Robot::windows`, `Robot::wait`); the
+/// hooks keep only the window records, which no decision reads. A variant of MACE in a
+/// sibling file can hold one and forward the hooks it does not change.
+pub(super) struct Mace {
+    log: WindowLog,
+}
+
+impl Mace {
+    /// The hooks of one trial with `cfg` on a grid of `geom`.
+    pub(super) fn new(cfg: &SimConfig, geom: &GridGeometry) -> Self {
+        Self { log: WindowLog::new(cfg, geom) }
+    }
+}
+
+impl StrategyHooks for Mace {
+    fn on_contact(&mut self, v: &mut TrialView<'_, '_>, group: &[usize], contact: Contact) {
+        on_contact(v, &mut self.log, group, contact.map_changed);
+    }
+
+    fn after_contacts(&mut self, v: &mut TrialView<'_, '_>) {
+        close_windows(v, &mut self.log);
+        self.log.measure_openings(v);
+    }
+
+    fn before_plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) {
+        before_plan(v, i);
+        self.log.note_serving(v, i);
+    }
+
+    fn plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
+        plan(v, &mut self.log, i)
+    }
+
+    fn on_arrival(&mut self, v: &mut TrialView<'_, '_>, i: usize, target: Target) {
+        if let TargetKind::CommPoint { teammate } = target.kind {
+            start_waiting(&mut v.robots[i], teammate, v.p.cfg);
+            self.log.window(i, teammate).arrive(i, v.t);
+        }
+    }
+
+    fn end_of_step(&mut self, v: &mut TrialView<'_, '_>) {
+        self.log.count_effort(v);
+    }
+
+    fn window_records(&self, end_step: u64) -> Vec<WindowRecord> {
+        self.log.records(end_step)
+    }
+}
+
+/// How a window ends when the pair gets a new one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Closing {
+    /// The pair communicated while it was open.
+    Met,
+    /// Its grace passed without contact.
+    Missed,
+    /// The pair met before it opened, on a changed map: it never came due and leaves no
+    /// record.
+    Replaced,
+}
+
+/// The record of every pair's current window and of the windows that closed. Its
+/// measurements use their own distance field, so they cannot change a decision.
+struct WindowLog {
+    /// Team size.
+    n: usize,
+    /// `δ`.
+    lookahead_steps: u64,
+    /// The grid (corridor centres in metres).
+    geom: GridGeometry,
+    /// Per pair, in [`pair_index`] order: its window now scheduled.
+    pending: Vec<PendingWindow>,
+    /// Windows that closed, in closing order.
+    closed: Vec<WindowRecord>,
+    /// Scratch field for the distance to a corridor when a window opens, allocated at the
+    /// first opening.
+    field: Option<DistanceField>,
+}
+
+impl WindowLog {
+    /// The windows every pair starts with: `t_c = Δc`, no corridor yet.
+    fn new(cfg: &SimConfig, geom: &GridGeometry) -> Self {
+        let n = cfg.team_size;
+        let mut pending = Vec::with_capacity(n * n.saturating_sub(1) / 2);
+        for a in 0..n {
+            for b in a + 1..n {
+                let forced = cfg.windows.missed_limit + pair_index(a, b, n) as u32 == 0;
+                pending.push(PendingWindow::new(
+                    WindowKind::Window,
+                    [a, b],
+                    0,
+                    cfg.windows.interval_steps,
+                    forced,
+                    &[],
+                    geom,
+                ));
+            }
+        }
+        Self {
+            n,
+            lookahead_steps: cfg.windows.lookahead_steps,
+            geom: *geom,
+            pending,
+            closed: Vec::new(),
+            field: None,
+        }
+    }
+
+    /// The current window of the pair `(i, j)`.
+    fn window(&mut self, i: usize, j: usize) -> &mut PendingWindow {
+        &mut self.pending[pair_index(i, j, self.n)]
+    }
+
+    /// The pair `(a, b)` has a new window, as robot `a` now holds it (scheduled at `t`);
+    /// the one it replaces closes as `how`.
+    fn reschedule(
+        &mut self,
+        robots: &[Robot],
+        a: usize,
+        b: usize,
+        t: u64,
+        cfg: &SimConfig,
+        how: Closing,
+    ) {
+        let w = &robots[a].windows[b];
+        let next = PendingWindow::new(
+            WindowKind::Window,
+            [a.min(b), a.max(b)],
+            t,
+            w.t_c,
+            is_forced(&robots[a], b, cfg),
+            &w.corridor,
+            &self.geom,
+        );
+        let old = std::mem::replace(self.window(a, b), next);
+        match how {
+            Closing::Met => self.closed.push(old.close_met(t)),
+            Closing::Missed => self.closed.push(old.close(WindowOutcome::Missed, t)),
+            Closing::Replaced => {}
+        }
+    }
+
+    /// Phase 4: each robot's path distance to the corridor of every window that opens now
+    /// (`t = t_c − δ`), on its own belief.
+    fn measure_openings(&mut self, v: &TrialView<'_, '_>) {
+        let t = v.t;
+        for a in 0..self.n {
+            for b in a + 1..self.n {
+                let k = pair_index(a, b, self.n);
+                if t + self.lookahead_steps != self.pending[k].t_c() {
+                    continue;
+                }
+                let corridor = &v.robots[a].windows[b].corridor;
+                if corridor.is_empty() {
+                    continue;
+                }
+                let field = self.field.get_or_insert_with(|| DistanceField::new(&self.geom));
+                for r in [&v.robots[a], &v.robots[b]] {
+                    let belief = &r.belief;
+                    field.compute(|i| belief.at(i) == Belief::Free, &[r.pos], None);
+                    let d = corridor.iter().map(|&c| field.cells_at(c)).fold(f64::INFINITY, f64::min);
+                    self.pending[k].robot(r.id).dist_at_open_m =
+                        d.is_finite().then(|| d * self.geom.resolution_m());
+                }
+            }
+        }
+    }
+
+    /// After `before_plan`: a robot that keeps serving one window (on its way, or waiting)
+    /// serves it instead of every other window open now.
+    fn note_serving(&mut self, v: &TrialView<'_, '_>, i: usize) {
+        let r = &v.robots[i];
+        let serving = match (r.wait, r.target.map(|x| x.kind)) {
+            (Some(Wait { teammate: Some(k), .. }), _) => k,
+            (None, Some(TargetKind::Detour { teammate } | TargetKind::CommPoint { teammate })) => {
+                teammate
+            }
+            _ => return,
+        };
+        self.note_other_windows(v, i, serving);
+    }
+
+    /// Robot `i` serves its window with `serving`: every other window of `i` open now is
+    /// served by another window.
+    fn note_other_windows(&mut self, v: &TrialView<'_, '_>, i: usize, serving: usize) {
+        let r = &v.robots[i];
+        for j in 0..self.n {
+            if j != i && j != serving && is_open(r, j, v.t, v.p.speed_cells, v.p.cfg) {
+                self.window(i, j).reasons(i).other_window = true;
+            }
+        }
+    }
+
+    /// Phase 8: waiting and travel of every robot, to the window it served.
+    fn count_effort(&mut self, v: &TrialView<'_, '_>) {
+        for i in 0..self.n {
+            let a = v.activity[i];
+            match (a.wait, a.target.map(|x| x.kind)) {
+                (Some(Wait { teammate: Some(j), .. }), _) => {
+                    self.window(i, j).robot(i).waited_steps += 1;
+                }
+                (None, Some(TargetKind::Detour { teammate: j } | TargetKind::CommPoint { teammate: j })) => {
+                    let r = self.window(i, j).robot(i);
+                    r.travel_steps += 1;
+                    r.travel_new_cells += u64::from(a.new_cells);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The closed records and, closed as open at the end, the pending ones.
+    fn records(&self, end_step: u64) -> Vec<WindowRecord> {
+        let mut out = self.closed.clone();
+        out.extend(self.pending.iter().map(|p| p.clone().close(WindowOutcome::OpenAtEnd, end_step)));
+        out
+    }
+}
 
 /// Index of the pair `(a, b)` among all pairs of an `n`-robot team, in `(0,1), (0,2), …`
 /// order: the pair's mandatory-rendezvous offset.
@@ -65,24 +299,25 @@ fn release(r: &mut Robot, j: usize) {
 }
 
 /// Phase 3 for MACE: subteam `group` is in contact at step `t`.
-pub(crate) fn on_contact(trial: &mut Trial<'_>, group: &[usize], map_changed: bool) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
+fn on_contact(v: &mut TrialView<'_, '_>, log: &mut WindowLog, group: &[usize], map_changed: bool) {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let mut rescheduled = Vec::new();
     for (ia, &a) in group.iter().enumerate() {
         for &b in &group[ia + 1..] {
-            let w = &trial.robots[a].windows[b];
+            let w = &v.robots[a].windows[b];
             let open = t + cfg.windows.lookahead_steps >= w.t_c;
             if open {
-                trial.comm.windows_scheduled += 1;
-                trial.comm.windows_successful += 1;
-                trial.events.push(Event::WindowSuccess { a, b });
+                v.comm.windows_scheduled += 1;
+                v.comm.windows_successful += 1;
+                v.events.push(Event::WindowSuccess { a, b });
             }
             if open || map_changed {
                 for (me, other) in [(a, b), (b, a)] {
-                    let r = &mut trial.robots[me];
+                    let r = &mut v.robots[me];
                     let w = &mut r.windows[other];
                     if open && (w.reached || w.pursued) {
-                        trial.comm.windows_attended += 1;
+                        v.comm.windows_attended += 1;
                         r.stats.windows_attended += 1;
                     }
                     w.t_c = t + cfg.windows.interval_steps;
@@ -91,45 +326,53 @@ pub(crate) fn on_contact(trial: &mut Trial<'_>, group: &[usize], map_changed: bo
                     w.reached = false;
                     release(r, other);
                 }
+                rescheduled.push((a, b, open));
             }
         }
     }
     if map_changed {
-        update_corridors(trial, group);
+        update_corridors(v, group);
+    }
+    for (a, b, open) in rescheduled {
+        if open && log.window(a, b).forced() {
+            v.comm.forced_rendezvous += 1;
+        }
+        let how = if open { Closing::Met } else { Closing::Replaced };
+        log.reschedule(v.robots, a, b, t, cfg, how);
     }
 }
 
 /// `updateCommPoints` (Algorithm 3) for every pair of `group`, on the leader's fused belief,
 /// after `react::update_regions` left the subteam's regions in the workspace.
-fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
+fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
+    let t = v.t;
+    let cfg = v.p.cfg;
     let leader = group[0];
-    let n = trial.robots.len();
-    let belief = &trial.robots[leader].belief;
+    let n = v.robots.len();
+    let belief = &v.robots[leader].belief;
     let geom = *belief.geometry();
     let free = |i: usize| belief.at(i) == Belief::Free;
     let blocked = |c: Cell| belief.get(c) != Some(Belief::Free);
     // clusterAcrossTeam over the current regions, anchored at each robot's claimed region.
-    let regions: Vec<WeightedPoint> = trial
+    let regions: Vec<WeightedPoint> = v
         .ws
         .regions
         .iter()
         .map(|r| WeightedPoint { point: r.point, weight: f64::from(r.weight) })
         .collect();
-    let plans = &trial.robots[leader].plans;
+    let plans = &v.robots[leader].plans;
     let anchors: Vec<Option<Cell>> = (0..n).map(|k| plans.get(k).and_then(|p| p.region)).collect();
     let fallback: Vec<Cell> = (0..n)
         .map(|k| {
             if group.contains(&k) {
-                trial.robots[k].pos
+                v.robots[k].pos
             } else {
-                plans.get(k).and_then(|p| p.frontier).unwrap_or(trial.robots[leader].pos)
+                plans.get(k).and_then(|p| p.frontier).unwrap_or(v.robots[leader].pos)
             }
         })
         .collect();
     let centroids = cluster_across_team(&regions, &anchors, &fallback);
-    let graph = PlanningGraph::build(&geom, free, trial.p.spacing_cells);
+    let graph = PlanningGraph::build(&geom, free, v.p.spacing_cells);
     let labels = graph.component_labels();
     // One memo for all pairs: their wavefronts cross largely the same vertices.
     let mut memo = CommNeighbourMemo::for_graph(&graph);
@@ -138,7 +381,7 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
         for &b in &group[ia + 1..] {
             // Snap both centroids into the part of G_move the pair can reach (the component
             // nearest robot `a`, which stands in the same subteam as `b`).
-            let pos_a = trial.robots[a].pos;
+            let pos_a = v.robots[a].pos;
             let home = graph
                 .nearest_vertex([f64::from(pos_a.x), f64::from(pos_a.y)])
                 .map(|v| labels[v as usize]);
@@ -151,7 +394,7 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
                     &blocked,
                     va,
                     vb,
-                    &mut trial.ws.corridor,
+                    &mut v.ws.corridor,
                     &mut memo,
                 )
                 .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
@@ -168,50 +411,50 @@ fn update_corridors(trial: &mut Trial<'_>, group: &[usize]) {
                 ),
                 // No communication edge between the two areas: a directly linked pair meets
                 // where it stands now; a pair linked only through relays keeps its corridor.
-                None if trial.links.linked(a, b) => corridor_cells(
+                None if v.links.linked(a, b) => corridor_cells(
                     pos_a,
-                    trial.robots[b].pos,
+                    v.robots[b].pos,
                     &cfg.comm,
                     geom.resolution_m(),
                     &blocked,
                     cfg.windows.corridor_max_cells,
                 ),
-                None => trial.robots[a].windows[b].corridor.clone(),
+                None => v.robots[a].windows[b].corridor.clone(),
             };
             results.push((a, b, corridor));
         }
     }
     for (a, b, corridor) in results {
-        trial.events.push(Event::WindowScheduled {
+        v.events.push(Event::WindowScheduled {
             a,
             b,
             t_c: t + cfg.windows.interval_steps,
             corridor_cells: corridor.len(),
         });
-        trial.robots[b].windows[a].corridor.clone_from(&corridor);
-        trial.robots[a].windows[b].corridor = corridor;
+        v.robots[b].windows[a].corridor.clone_from(&corridor);
+        v.robots[a].windows[b].corridor = corridor;
     }
 }
 
 /// Phase 4 for MACE: windows that passed without contact are missed. Both robots of a pair
 /// apply the same rule to the same values; events are counted once per pair.
-pub(crate) fn close_windows(trial: &mut Trial<'_>) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    let n = trial.robots.len();
+fn close_windows(v: &mut TrialView<'_, '_>, log: &mut WindowLog) {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let n = v.robots.len();
     for i in 0..n {
         for j in 0..n {
-            if i == j || trial.links.connected(i, j) {
+            if i == j || v.links.connected(i, j) {
                 continue;
             }
-            let g = grace(&trial.robots[i], j, cfg);
-            let r = &mut trial.robots[i];
+            let g = grace(&v.robots[i], j, cfg);
+            let r = &mut v.robots[i];
             let w = &mut r.windows[j];
             if t <= w.t_c + g {
                 continue;
             }
             if w.reached {
-                trial.comm.windows_attended += 1;
+                v.comm.windows_attended += 1;
                 r.stats.windows_attended += 1;
             }
             w.missed += 1;
@@ -224,13 +467,16 @@ pub(crate) fn close_windows(trial: &mut Trial<'_>) {
             }
             release(r, j);
             if i < j {
-                trial.comm.windows_scheduled += 1;
-                trial.comm.windows_missed += 1;
-                trial.events.push(Event::WindowMissed { a: i, b: j, missed });
+                v.comm.windows_scheduled += 1;
+                v.comm.windows_missed += 1;
+                v.events.push(Event::WindowMissed { a: i, b: j, missed });
                 if missed == cfg.windows.missed_limit + pair_index(i, j, n) as u32 {
-                    trial.comm.forced_rendezvous += 1;
-                    trial.events.push(Event::ForcedRendezvous { a: i, b: j });
+                    v.events.push(Event::ForcedRendezvous { a: i, b: j });
                 }
+                if log.window(i, j).forced() {
+                    v.comm.forced_rendezvous += 1;
+                }
+                log.reschedule(v.robots, i, j, t, cfg, Closing::Missed);
             }
         }
     }
@@ -239,15 +485,16 @@ pub(crate) fn close_windows(trial: &mut Trial<'_>) {
 /// Steps of margin a mandatory rendezvous keeps when it departs just in time.
 const DEPARTURE_MARGIN_STEPS: f64 = 2.0;
 
-/// Whether the window with `j` is open for planning at `t`: within the lookahead `δ`, or,
-/// for a mandatory rendezvous, when the corridor is so far that the robot must leave now to
-/// be there by `t_c` (its last measured distance plus what it may have driven since).
+/// Whether the window with `j` is open for planning at `t`: within the lookahead,
+/// `t > t_c − δ` (Algorithm 1), or, for a mandatory rendezvous, when the corridor is so far
+/// that the robot must leave now to be there by `t_c` (its last measured distance plus what
+/// it may have driven since).
 fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bool {
     let w = &r.windows[j];
     if w.corridor.is_empty() {
         return false;
     }
-    if t + cfg.windows.lookahead_steps > w.t_c {
+    if within_lookahead(w.t_c, t, cfg) {
         return true;
     }
     is_forced(r, j, cfg) && {
@@ -256,14 +503,25 @@ fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bo
     }
 }
 
+/// `t > t_c − δ`: the window at `t_c` is within the lookahead at `t`.
+fn within_lookahead(t_c: u64, t: u64, cfg: &SimConfig) -> bool {
+    t + cfg.windows.lookahead_steps > t_c
+}
+
+/// `t = t_c − δ + 1`: the first step of [`within_lookahead`], the one step at which an
+/// unforced window opens for planning.
+fn opens_now(t_c: u64, t: u64, cfg: &SimConfig) -> bool {
+    t + cfg.windows.lookahead_steps == t_c + 1
+}
+
 /// Before planning: a window that opens now (or a mandatory one that must be left for now)
-/// interrupts a default target so the robot reconsiders with the window in mind; an expired
-/// wait ends.
-pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    let speed = trial.p.speed_cells;
-    let r = &mut trial.robots[i];
+/// interrupts a default target, so the robot reconsiders once with the window in mind; an
+/// expired wait ends.
+fn before_plan(v: &mut TrialView<'_, '_>, i: usize) {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let speed = v.p.speed_cells;
+    let r = &mut v.robots[i];
     if r.wait.is_some_and(|w| w.until < t) {
         r.wait = None;
     }
@@ -272,7 +530,7 @@ pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
             let w = &r.windows[j];
             j != i
                 && !w.pursued
-                && (t + cfg.windows.lookahead_steps == w.t_c || is_forced(r, j, cfg))
+                && (opens_now(w.t_c, t, cfg) || is_forced(r, j, cfg))
                 && is_open(r, j, t, speed, cfg)
         });
         if interrupt {
@@ -282,7 +540,7 @@ pub(crate) fn before_plan(trial: &mut Trial<'_>, i: usize) {
 }
 
 /// A robot reached a point of `C_ij`: it waits for `j` until the window's grace ends.
-pub(crate) fn start_waiting(r: &mut Robot, j: usize, _t: u64, cfg: &SimConfig) {
+fn start_waiting(r: &mut Robot, j: usize, cfg: &SimConfig) {
     let until = r.windows[j].t_c + grace(r, j, cfg);
     r.windows[j].reached = true;
     r.wait = Some(Wait { teammate: Some(j), until });
@@ -290,11 +548,11 @@ pub(crate) fn start_waiting(r: &mut Robot, j: usize, _t: u64, cfg: &SimConfig) {
 
 /// Phase 5 for MACE: a comm-aware target when a window is within `δ` and a route fits,
 /// otherwise default exploration.
-pub(crate) fn plan(trial: &mut Trial<'_>, i: usize) -> Option<Target> {
-    let t = trial.t;
-    let cfg = trial.p.cfg;
-    let speed = trial.p.speed_cells;
-    let r = &trial.robots[i];
+fn plan(v: &mut TrialView<'_, '_>, log: &mut WindowLog, i: usize) -> Option<Route> {
+    let t = v.t;
+    let cfg = v.p.cfg;
+    let speed = v.p.speed_cells;
+    let r = &v.robots[i];
     let n = r.windows.len();
     // Mandatory rendezvous first, in pair order (every robot applies the same order, so the
     // two robots of the lowest forced pair go for each other); then the other open windows,
@@ -307,38 +565,43 @@ pub(crate) fn plan(trial: &mut Trial<'_>, i: usize) -> Option<Target> {
         })
         .collect();
     if open.is_empty() {
-        let target = trial.plan_default(i);
-        if !trial.robots[i].done {
-            measure_corridors(&mut trial.robots[i], &trial.ws, t);
+        let target = v.explore(i);
+        if !v.robots[i].done {
+            measure_corridors(&mut v.robots[i], v.ws, t);
         }
         return target;
     }
     open.sort_unstable();
-    let has_frontiers = explore::prepare(&mut trial.robots[i], &trial.p, &mut trial.ws, t);
+    let has_frontiers = explore::prepare(&mut v.robots[i], v.p, v.ws, t);
     if !has_frontiers {
-        explore::compute_robot_field(&trial.robots[i], &mut trial.ws);
-        trial.ws.frontiers.clear();
+        explore::compute_robot_field(&v.robots[i], v.ws);
+        v.ws.frontiers.clear();
     }
-    measure_corridors(&mut trial.robots[i], &trial.ws, t);
-    for &(_, _, _, j) in &open {
-        if let Some(target) = detour(trial, i, j) {
-            return Some(target);
+    measure_corridors(&mut v.robots[i], v.ws, t);
+    for (k, &(_, _, _, j)) in open.iter().enumerate() {
+        if let Some(route) = detour(v, i, j) {
+            log.window(i, j).pursue(i);
+            for &(_, _, _, later) in &open[k + 1..] {
+                log.window(i, later).reasons(i).other_window = true;
+            }
+            return Some(route);
         }
+        log.window(i, j).reasons(i).no_route = true;
     }
-    let r = &mut trial.robots[i];
+    let r = &mut v.robots[i];
     if !has_frontiers {
         if !r.done {
             r.done = true;
-            trial.events.push(Event::RobotDone { robot: i });
+            v.events.push(Event::RobotDone { robot: i });
         }
         return None;
     }
-    let target = explore::pick_frontier(r, &mut trial.ws, t);
+    let target = explore::pick_frontier(r, v.ws, t);
     if target.is_none() && !r.done {
         r.done = true;
-        trial.events.push(Event::RobotDone { robot: i });
+        v.events.push(Event::RobotDone { robot: i });
     }
-    target
+    target.map(Route::new)
 }
 
 /// Records the robot's distance to each corridor from the field just computed, for the
@@ -358,12 +621,12 @@ fn measure_corridors(r: &mut Robot, ws: &Workspace, t: u64) {
 
 /// The detour decision for teammate `j` (after `explore::prepare`): `Some(target)` with its
 /// path in `ws.path`, or `None` to try another teammate / explore normally.
-fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
-    let t = trial.t;
-    let p = &trial.p;
+fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize) -> Option<Route> {
+    let t = v.t;
+    let p = &v.p;
     let cfg = p.cfg;
-    let ws = &mut trial.ws;
-    let r = &mut trial.robots[i];
+    let ws = &mut v.ws;
+    let r = &mut v.robots[i];
     let belief = &r.belief;
     let free = |k: usize| belief.at(k) == Belief::Free;
     let forced = is_forced(r, j, cfg);
@@ -372,7 +635,7 @@ fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
         ws.path.clear();
         ws.path.push(r.pos);
         r.windows[j].pursued = true;
-        return Some(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } });
+        return Some(Route::new(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } }));
     }
     let budget = (w.t_c as f64 - t as f64) * p.speed_cells;
     let slack = cfg.windows.slack_steps as f64 * p.speed_cells;
@@ -499,18 +762,19 @@ fn detour(trial: &mut Trial<'_>, i: usize, j: usize) -> Option<Target> {
         return None;
     }
     r.windows[j].pursued = true;
-    trial.events.push(Event::Detour {
+    v.events.push(Event::Detour {
         robot: i,
         teammate: j,
         length_cells: length,
         slack: slack_route,
     });
-    Some(Target { cell, kind })
+    Some(Route::new(Target { cell, kind }))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Trial;
     use crate::config::{FrontierConfig, SimConfig, WindowConfig};
     use crate::strategy::Strategy;
     use mace_core::formats::ascii;
@@ -541,7 +805,8 @@ mod tests {
         };
         let mut trial =
             Trial::new("room", truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
-        let r = &mut trial.robots[0];
+        let (_, mut v) = trial.split();
+        let r = &mut v.robots[0];
         let geom = *truth.geometry();
         let before = r.journal.len();
         for i in 0..geom.len() {
@@ -553,10 +818,11 @@ mod tests {
             }
         }
         r.absorb_journal_tail(before, |_| ());
-        r.windows[1].t_c = trial.t + budget_steps;
+        r.windows[1].t_c = v.t + budget_steps;
         r.windows[1].corridor = corridor;
         r.clear_target();
-        plan(&mut trial, 0)
+        let mut log = WindowLog::new(&cfg, truth.geometry());
+        plan(&mut v, &mut log, 0).map(|route| route.target())
     }
 
     #[test]
@@ -583,6 +849,48 @@ mod tests {
         let t = scenario(&truth, vec![Cell::new(30, 3)], 17).unwrap();
         assert_eq!(t.kind, TargetKind::CommPoint { teammate: 1 }, "{t:?}");
         assert_eq!(t.cell, Cell::new(30, 3));
+    }
+
+    /// Issue 11: the interrupt asked for `t + δ == t_c` while a window is open for planning
+    /// only once `t + δ > t_c`, so a robot on a default target never reconsidered when an
+    /// unforced window opened. It must reconsider at the step the window opens, and only
+    /// then.
+    #[test]
+    fn interrupt_fires_when_an_unforced_window_opens() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        let cfg = SimConfig {
+            team_size: 2,
+            lidar_range_m: 3.0,
+            windows: WindowConfig {
+                interval_steps: 100,
+                lookahead_steps: 60,
+                ..WindowConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let delta = cfg.windows.lookahead_steps;
+        let interrupted = |t_c_ahead: u64| {
+            let mut trial =
+                Trial::new("room", &truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
+            let (_, mut v) = trial.split();
+            v.t = 10;
+            let r = &mut v.robots[0];
+            r.set_target(
+                Target { cell: Cell::new(12, 2), kind: TargetKind::Frontier },
+                &[Cell::new(10, 2), Cell::new(11, 2), Cell::new(12, 2)],
+            );
+            let w = &mut r.windows[1];
+            w.t_c = v.t + t_c_ahead;
+            w.corridor = vec![Cell::new(60, 2)];
+            assert!(!is_forced(&v.robots[0], 1, &cfg));
+            let open = is_open(&v.robots[0], 1, v.t, v.p.speed_cells, &cfg);
+            before_plan(&mut v, 0);
+            (open, v.robots[0].target.is_none())
+        };
+        // At t the window is open once t + δ > t_c.
+        assert_eq!(interrupted(delta - 1), (true, true), "the window opens now: reconsider");
+        assert_eq!(interrupted(delta), (false, false), "not open yet");
+        assert_eq!(interrupted(delta - 2), (true, false), "open since the last step: once only");
     }
 
     #[test]
