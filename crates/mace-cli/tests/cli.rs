@@ -810,3 +810,141 @@ fn run_bad_input_is_one_line_and_overwrites_nothing() {
     assert_eq!(fs::read_to_string(cluttered.join("notes.txt")).unwrap(), "keep me");
     assert_eq!(fs::read_dir(&cluttered).unwrap().count(), 1);
 }
+
+/// `run.yaml` of `dir` as YAML.
+fn manifest_yaml(dir: &Path) -> serde_yaml::Value {
+    serde_yaml::from_str(&fs::read_to_string(dir.join("run.yaml")).unwrap()).unwrap()
+}
+
+/// Issue 14: `--config` is an overlay on the map's own config, `--set` sets single fields,
+/// `run.yaml` records the layers, and `--resume` checks them against the record.
+#[test]
+fn config_overlays_keep_the_maps_own_values() {
+    let dir = TempDir::new("overlay");
+    let over = dir.file("c.yaml", "team_size: 5\n");
+    let out = dir.0.join("run");
+    let o = path_str(&out);
+    let args = [
+        "run",
+        "--map",
+        "maze",
+        "--config",
+        path_str(&over),
+        "--set",
+        "windows.slack_steps=25",
+        "--set",
+        "max_steps=2",
+        "--seeds",
+        "1",
+        "--strategy",
+        "opportunistic",
+        "--log",
+        "none",
+        "--out",
+        o,
+    ];
+    let run = mace(&args);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let m = manifest_yaml(&out);
+    let entry = &m["maps"][0];
+    let cfg = &entry["config"];
+    assert_eq!(cfg["team_size"].as_u64(), Some(5), "the file's field");
+    assert_eq!(cfg["windows"]["interval_steps"].as_u64(), Some(450), "configs/maze.yaml's Δc");
+    assert_eq!(cfg["windows"]["lookahead_steps"].as_u64(), Some(68));
+    assert_eq!(cfg["windows"]["slack_steps"].as_u64(), Some(25), "--set");
+    assert_eq!(cfg["max_steps"].as_u64(), Some(2));
+    let source = entry["config_source"].as_str().unwrap();
+    assert_eq!(
+        source,
+        format!(
+            "configs/maze.yaml (embedded) + {} + --set windows.slack_steps=25 + --set max_steps=2",
+            path_str(&over)
+        )
+    );
+    let layers = entry["config_layers"].as_sequence().unwrap();
+    assert_eq!(layers.len(), 4);
+    assert_eq!(layers[1]["fields"][0].as_str(), Some("team_size"));
+    assert_eq!(layers[2]["fields"][0].as_str(), Some("windows.slack_steps"));
+
+    // Resuming with the same layers is the same run; other layers are refused.
+    let mut again: Vec<&str> = args.to_vec();
+    again.push("--resume");
+    let resumed = mace(&again);
+    assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
+    assert!(text(&resumed.stderr).contains("1 of 1 trial done, 0 to run"), "{resumed:?}");
+    let plain = mace(&["run", "--out", o, "--resume"]);
+    assert_eq!(plain.status.code(), Some(0), "{}", text(&plain.stderr));
+    let changed = mace(&["run", "--out", o, "--resume", "--set", "max_steps=3"]);
+    assert_bad_input(&changed, &["config of map `maze`", "does not match"]);
+
+    // A map without a shipped config keeps its size-scaled values under a one-line file.
+    let map = dir.file("room.txt", room_map());
+    let scaled = dir.0.join("scaled");
+    let run = mace(&[
+        "run",
+        "--map",
+        path_str(&map),
+        "--config",
+        path_str(&over),
+        "--set",
+        "max_steps=2",
+        "--seeds",
+        "1",
+        "--strategy",
+        "opportunistic",
+        "--log",
+        "none",
+        "--out",
+        path_str(&scaled),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let cfg = &manifest_yaml(&scaled)["maps"][0]["config"];
+    assert_eq!(cfg["team_size"].as_u64(), Some(5));
+    let interval = cfg["windows"]["interval_steps"].as_u64().unwrap();
+    assert!(interval < 150, "scaled to a 40 x 30 m map, not the 250 m default: {interval}");
+}
+
+/// Issue 14: config errors name the real field and the layer, give a file's line once, and
+/// suggest the nearest valid name.
+#[test]
+fn config_errors_name_the_field_once() {
+    let dir = TempDir::new("config-errors");
+    let f = path_str(&dir.0.join("never")).to_string();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "--map", "maze", "--seeds", "1", "--log", "none", "--out", &f];
+        args.extend_from_slice(extra);
+        mace(&args)
+    };
+    let typo = dir.file("typo.yaml", "team_size: 3\nlidar_rnage_m: 5\n");
+    let out = run(&["--config", path_str(&typo)]);
+    assert_bad_input(
+        &out,
+        &[&format!(
+            "{}: line 2, column 1: field `lidar_rnage_m`: unknown field; did you mean \
+             `lidar_range_m`?",
+            path_str(&typo)
+        )],
+    );
+    let nested = dir.file("nested.yaml", "windows:\n  interval_steps: abc\n");
+    let out = run(&["--config", path_str(&nested)]);
+    assert_bad_input(&out, &["line 2, column 19: field `windows.interval_steps`: invalid type"]);
+    let stderr = text(&out.stderr);
+    assert_eq!(stderr.matches("line").count(), 1, "the location once: {stderr}");
+    assert!(!stderr.contains("(yaml)"), "{stderr}");
+    let out = run(&["--set", "windows.lookahed=5"]);
+    assert_bad_input(
+        &out,
+        &["--set windows.lookahed=5: field `windows.lookahed`", "`windows.lookahead_steps`?"],
+    );
+    let out = run(&["--set", "lookahead_steps=5"]);
+    assert_bad_input(&out, &["did you mean `windows.lookahead_steps`?"]);
+    let out = run(&["--set", "team_size=lots"]);
+    assert_bad_input(&out, &["--set team_size=lots: field `team_size`", "whole number"]);
+    let out = run(&["--set", "windows.interval_steps=50"]);
+    assert_bad_input(&out, &["map `maze`", "field `windows.lookahead_steps`", "(50)"]);
+    let out = run(&["--set", "comm.model=disk"]);
+    assert_bad_input(&out, &["field `comm.range_m`: missing"]);
+    let out = run(&["--set", "team_size"]);
+    assert_bad_input(&out, &["KEY.PATH=VALUE"]);
+    assert!(!dir.0.join("never").exists());
+}

@@ -11,6 +11,9 @@ use mace_core::comm::CommModel;
 use mace_core::utility::{FrontierWeights, RegionWeights};
 use serde::{Deserialize, Serialize};
 
+mod overlay;
+pub use overlay::ConfigOverlay;
+
 /// Every parameter of a trial.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -188,32 +191,55 @@ impl Default for VopConfig {
     }
 }
 
-/// A config value that cannot work, named by its YAML path.
+/// A config value that cannot work, named by its YAML path: `line 2, column 3: field
+/// `windows.lookahed`: unknown field; did you mean `windows.lookahead_steps`?`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("config field `{field}`: {problem}")]
+#[error("{}", self.describe())]
 pub struct ConfigError {
-    /// Dotted path of the field, e.g. `windows.lookahead_steps`.
+    /// Dotted path of the field, e.g. `windows.lookahead_steps`; empty for an error that
+    /// belongs to no field (a YAML syntax error).
     pub field: String,
     /// What is wrong with it.
     pub problem: String,
+    /// Line and column (1-based) in the YAML text, where the error was found in text the
+    /// user wrote.
+    pub at: Option<(usize, usize)>,
+}
+
+impl ConfigError {
+    /// An error of `field` with no place in a file.
+    pub fn new(field: &str, problem: impl Into<String>) -> Self {
+        Self { field: field.to_string(), problem: problem.into(), at: None }
+    }
+
+    fn describe(&self) -> String {
+        let at = self.at.map(|(l, c)| format!("line {l}, column {c}: ")).unwrap_or_default();
+        if self.field.is_empty() {
+            format!("{at}{}", self.problem)
+        } else {
+            format!("{at}field `{}`: {}", self.field, self.problem)
+        }
+    }
 }
 
 /// The size of the map the defaults are tuned for (the 250 m x 250 m maze), metres.
 pub const REFERENCE_EXTENT_M: [f64; 2] = [250.0, 250.0];
 
 impl SimConfig {
-    /// Parses a YAML config. Unknown fields are rejected with their name; the error carries
-    /// serde_yaml's line and column.
+    /// Parses a YAML config; fields left out take their defaults. Unknown fields are
+    /// rejected with their path, the nearest valid name, and the line and column.
     pub fn from_yaml(text: &str) -> Result<Self, ConfigError> {
-        let cfg: SimConfig = serde_yaml::from_str(text).map_err(|e| {
-            let at = e.location().map(|l| format!("line {}, column {}: ", l.line(), l.column()));
-            ConfigError {
-                field: "(yaml)".into(),
-                problem: format!("{}{e}", at.unwrap_or_default()),
-            }
-        })?;
-        cfg.validate()?;
-        Ok(cfg)
+        SimConfig::default().overlaid_with(text)
+    }
+
+    /// This config with the fields `text` (YAML) gives replaced; see [`ConfigOverlay`].
+    ///
+    /// # Errors
+    /// As [`ConfigOverlay::apply_yaml`] and [`ConfigOverlay::finish`].
+    pub fn overlaid_with(&self, text: &str) -> Result<Self, ConfigError> {
+        let mut overlay = ConfigOverlay::new(self);
+        overlay.apply_yaml(text)?;
+        overlay.finish()
     }
 
     /// The config as YAML (every field, resolved).
@@ -245,7 +271,7 @@ impl SimConfig {
 
     /// Checks every field once; the simulation relies on this.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let err = |field: &str, problem: String| Err(ConfigError { field: field.into(), problem });
+        let err = |field: &str, problem: String| Err(ConfigError::new(field, problem));
         let pos = |field: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -265,7 +291,7 @@ impl SimConfig {
         }
         pos("lidar_range_m", self.lidar_range_m)?;
         pos("gain_range_m", self.gain_range_m)?;
-        self.comm.validate().map_err(|p| ConfigError { field: "comm".into(), problem: p })?;
+        self.comm.validate().map_err(|p| ConfigError::new("comm", p))?;
         pos("speed_m_per_step", self.speed_m_per_step)?;
         pos("step_duration_s", self.step_duration_s)?;
         if !(self.coverage_target > 0.0 && self.coverage_target <= 1.0) {

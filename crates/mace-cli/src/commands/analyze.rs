@@ -16,19 +16,25 @@ use std::time::Instant;
 /// Arguments of `mace analyze`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// A shipped map name or a path to a .map, .yaml or .txt file.
-    #[arg(long)]
+    /// A shipped map name (`mace maps`) or a .map, .yaml/.yml or .txt file.
+    #[arg(long, value_name = "NAME|PATH")]
     pub map: String,
-    /// A YAML config whose `comm` model and `windows.graph_spacing_m` are used (default: the
-    /// shipped map's config, or the size-scaled defaults).
-    #[arg(long)]
+    /// Config laid over the map's own (see `mace run --help`); its `comm` model and
+    /// `windows.graph_spacing_m` are used [default: none; the shipped map's config, or the
+    /// defaults scaled to the map's size].
+    #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Lattice spacing of the graphs in metres (overrides the config).
-    #[arg(long)]
+    /// Set one config field after --config, e.g. `--set comm.range_m=100` (repeatable)
+    /// [default: none].
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Lattice spacing of the graphs in metres [default: the config's
+    /// windows.graph_spacing_m, 5 m unless a config changes it].
+    #[arg(long, value_name = "M")]
     pub spacing_m: Option<f64>,
     /// Write the graphs as JSON: vertices with coordinates, both edge lists, each move edge's
-    /// CFB value.
-    #[arg(long)]
+    /// length and CFB value [default: not written].
+    #[arg(long, value_name = "PATH")]
     pub graph_out: Option<PathBuf>,
 }
 
@@ -68,7 +74,9 @@ struct MoveEdgeJson {
 /// Bad input for an unknown map, unreadable files or bad values; internal failure otherwise.
 pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     let map = mapload::load(&args.map)?;
-    let resolved = crate::configload::resolve(&map, args.config.as_deref())?;
+    let overrides =
+        crate::configload::Overrides { file: args.config.clone(), sets: args.set.clone() };
+    let resolved = crate::configload::resolve_with(&map, &overrides)?;
     let cfg = resolved.config;
     let res = map.truth.geometry().resolution_m();
     let spacing_m = args.spacing_m.unwrap_or(cfg.windows.graph_spacing_m);

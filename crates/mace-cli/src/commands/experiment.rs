@@ -76,6 +76,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
             seeds: (!args.resume).then_some(args.seeds),
             strategy: None,
             config: None,
+            set: Vec::new(),
             out: Some(args.out.clone()),
             threads: args.threads,
             seed_base: (!args.resume).then_some(args.seed_base),

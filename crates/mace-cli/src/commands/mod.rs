@@ -37,6 +37,11 @@ pub enum Command {
     Merge(merge::Args),
 }
 
+/// `n` and `noun`, plural unless `n` is 1: "1 trial", "3 trials".
+pub(crate) fn plural(n: usize, noun: &str) -> String {
+    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
+}
+
 /// Runs `command`, writing its report to `out`.
 ///
 /// # Errors

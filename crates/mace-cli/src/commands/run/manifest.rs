@@ -4,6 +4,7 @@
 //! checks that shard directories belong to one run. It does not run anything.
 
 use super::csv_out::TrialKey;
+use crate::configload::ConfigLayer;
 use crate::error::bad_input;
 use mace_core::{Truth, TruthGrid};
 use mace_sim::{SimConfig, Strategy};
@@ -94,9 +95,14 @@ pub struct MapEntry {
     pub resolution_m: f64,
     /// [`fingerprint`] of the grid, so a changed map file is noticed.
     pub truth_fnv1a64: String,
-    /// Where the config came from (the `--config` file, `configs/NAME.yaml (embedded)`, or
-    /// `defaults scaled to the map size`).
+    /// Where the config came from: its layers joined by ` + ` (`configs/NAME.yaml
+    /// (embedded)` or `defaults scaled to the map size`, then the `--config` file and each
+    /// `--set`).
     pub config_source: String,
+    /// The same layers, each with the fields it gave (the base gives every other field).
+    /// Absent in directories written before layers existed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub config_layers: Vec<ConfigLayer>,
     /// The full resolved config.
     pub config: SimConfig,
 }
@@ -291,8 +297,18 @@ mod tests {
                 cells: [3, 2],
                 resolution_m: 1.0,
                 truth_fnv1a64: fingerprint(&truth),
-                config_source: "defaults scaled to the map size".into(),
-                config: SimConfig::scaled_for([3.0, 2.0]),
+                config_source: "defaults scaled to the map size + --set team_size=2".into(),
+                config_layers: vec![
+                    ConfigLayer {
+                        source: "defaults scaled to the map size".into(),
+                        fields: vec![],
+                    },
+                    ConfigLayer {
+                        source: "--set team_size=2".into(),
+                        fields: vec!["team_size".into()],
+                    },
+                ],
+                config: SimConfig { team_size: 2, ..SimConfig::scaled_for([3.0, 2.0]) },
             }],
             seed_base: 0,
             seeds: 2,

@@ -57,10 +57,15 @@ pub struct Args {
     /// Strategies, comma-separated (mace, rendezvous, opportunistic) or `all` [default: all].
     #[arg(long, value_name = "LIST")]
     pub strategy: Option<String>,
-    /// Config for every map (YAML, see docs/config.md) [default: the shipped map's own
-    /// config, or the defaults scaled to the map's size].
+    /// Config laid over every map's own config (YAML, see docs/config.md): the fields it
+    /// gives win, the others keep the map's values (the shipped map's configs/<name>.yaml, or
+    /// the defaults scaled to the map's size) [default: none].
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
+    /// Set one config field, after --config: `--set windows.interval_steps=300`. Repeatable;
+    /// the value is read as YAML [default: none].
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
     /// Output directory [default: runs/<map>[+<map>…]-<YYYYmmdd-HHMMSS> (UTC)].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -79,6 +84,13 @@ pub struct Args {
     /// Complete the interrupted run in --out: run only the trials missing from summary.csv.
     #[arg(long)]
     pub resume: bool,
+}
+
+impl Args {
+    /// `--config` and `--set`, the layers over each map's own config.
+    pub fn overrides(&self) -> configload::Overrides {
+        configload::Overrides { file: self.config.clone(), sets: self.set.clone() }
+    }
 }
 
 /// One map of a run, ready to simulate.
@@ -305,6 +317,7 @@ fn load_maps(
                 resolution_m: g.resolution_m(),
                 truth_fnv1a64: manifest::fingerprint(&loaded.truth),
                 config_source: resolved.source,
+                config_layers: resolved.layers,
                 config: resolved.config,
             },
             truth: loaded.truth,
@@ -324,7 +337,8 @@ fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
     let seeds = args.seeds.unwrap_or(DEFAULT_SEEDS);
     let seed_base = args.seed_base.unwrap_or(0);
     check_seeds(seed_base, seeds)?;
-    let maps = load_maps(&args.map, |m| configload::resolve(m, args.config.as_deref()))?;
+    let overrides = args.overrides();
+    let maps = load_maps(&args.map, |m| configload::resolve_with(m, &overrides))?;
     let plan = RunPlan {
         maps,
         strategies,
@@ -462,10 +476,10 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     }
     if args.resume {
         eprintln!(
-            "resuming {}: {} of {} trials done, {} to run",
+            "resuming {}: {} of {} done, {} to run",
             dir.display(),
             done.len(),
-            specs.len(),
+            super::plural(specs.len(), "trial"),
             todo.len()
         );
     }
@@ -506,9 +520,10 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     finish_outputs(&dir, &plan.map_names(), &plan.strategies, &all, out)?;
     writeln!(
         out,
-        "{} trials in {:.1} s on {threads} threads; results in {}",
-        todo.len(),
+        "{} in {:.1} s on {}; results in {}",
+        super::plural(todo.len(), "trial"),
         started.elapsed().as_secs_f64(),
+        super::plural(threads, "thread"),
         dir.display()
     )?;
     Ok(ExitCode::SUCCESS)

@@ -78,12 +78,13 @@ pub fn prepare(args: &Args) -> anyhow::Result<(RunPlan, PathBuf, BTreeMap<TrialK
     };
     let recorded = |name: &str| manifest.maps.iter().find(|m| m.name == name);
     let maps: Vec<PlanMap> =
-        load_maps(&specs, |loaded| match (&args.config, recorded(&loaded.name)) {
-            (None, Some(entry)) => Ok(configload::Resolved {
+        load_maps(&specs, |loaded| match (args.overrides(), recorded(&loaded.name)) {
+            (o, Some(entry)) if o.is_empty() => Ok(configload::Resolved {
                 config: entry.config.clone(),
                 source: entry.config_source.clone(),
+                layers: entry.config_layers.clone(),
             }),
-            (file, _) => configload::resolve(loaded, file.as_deref()),
+            (o, _) => configload::resolve_with(loaded, &o),
         })?;
     let names: Vec<&str> = maps.iter().map(|m| m.entry.name.as_str()).collect();
     let theirs: Vec<&str> = manifest.maps.iter().map(|m| m.name.as_str()).collect();
