@@ -2,7 +2,7 @@
 //! map, building the whole `G_comm` from visible sets, the exact communication-point
 //! wavefront (Eq. 5) between two far-apart centroids, which queries `G_comm` lazily, and the
 //! frontier kernels on a half-explored `urban` belief (the incremental tracker update after a
-//! LiDAR scan, and grouping the frontier cells into frontiers).
+//! LiDAR scan, and grouping the frontier cells into frontiers), and `G_move` on that belief.
 //!
 //! Run with `cargo bench -p mace-benches --bench planning`.
 
@@ -92,6 +92,19 @@ fn frontiers(c: &mut Criterion) {
             }
         }
     }
+    // G_move on that belief, as MACE builds it at an encounter (unknown blocks). The scans'
+    // known areas touch only in places, so the lattice alone leaves pieces and bridging
+    // does its full work: its unreached-cell pass and the nearest-vertex search.
+    let mut group = c.benchmark_group("planning_graph_urban_belief");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(300));
+    let known_free = |i: usize| belief.at(i) == mace_core::Belief::Free;
+    group.bench_function("g_move_build_5m_half_known", |b| {
+        b.iter(|| black_box(PlanningGraph::build(&geom, known_free, 5)))
+    });
+    group.finish();
     let tracker = FrontierTracker::from_belief(&belief);
     let params = FrontierParams { min_cells: 4, max_extent_cells: 20.0 };
     let mut group = c.benchmark_group("frontiers_urban");

@@ -3,8 +3,10 @@
 //! `P_encounter = |E_comm| / C(|V|, 2)`.
 //!
 //! Current-flow betweenness needs a connected graph, so it is computed on the largest
-//! connected component of `G_move` (the shipped maps are connected, so that is all of it);
-//! `P_encounter` counts the whole vertex set, as the paper defines it.
+//! connected component of `G_move`. `G_move` has one component per free-space component
+//! (bridged where the lattice alone is split, see [`crate::planning_graph`]), so on a map
+//! whose free space is one area, like the shipped maps, that is all of it; `P_encounter`
+//! counts the whole vertex set, as the paper defines it.
 
 use crate::comm::CommModel;
 use crate::connectivity::{

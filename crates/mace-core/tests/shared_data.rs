@@ -1,13 +1,17 @@
 //! Real-data checks against the public benchmark files in `../shared/maps/` beside the
 //! checkout: every MovingAI scenario's optimal length is reproduced by our path code on its
-//! map, and the ROS maps load with the size and geometry their YAML declares.
+//! map, the ROS maps load with the size and geometry their YAML declares, and the planning
+//! graphs keep every one of them connected.
 //!
 //! The folder is not part of the project. When it is absent each test prints why and
 //! returns, unless `MACE_REQUIRE_SHARED=1`, which turns the absence into a failure (CI sets
 //! it where the data is provisioned).
 
+use mace_core::Truth;
 use mace_core::formats::{movingai, ros};
+use mace_core::planning_graph::PlanningGraph;
 use mace_core::scen;
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::PathBuf;
 
@@ -99,4 +103,95 @@ fn ros_maps_load_with_their_geometry() {
         println!("{yaml_name}: {width} x {height} cells, {free} free");
         assert!(free > truth.len() / 50 && free < truth.len(), "{yaml_name}: {free} free cells");
     }
+}
+
+/// Free-space components by the movement rule (8-connected, no corner cutting): a plain
+/// flood fill, independent of the graph code. Returns a label per cell and the count.
+fn free_components(truth: &mace_core::TruthGrid) -> (Vec<u32>, usize) {
+    let (w, h) = (truth.width() as i32, truth.height() as i32);
+    let free = |x: i32, y: i32| {
+        x >= 0 && y >= 0 && x < w && y < h && truth.at((y * w + x) as usize) == Truth::Free
+    };
+    let mut label = vec![u32::MAX; truth.len()];
+    let mut count = 0u32;
+    for start in 0..truth.len() {
+        if truth.at(start) != Truth::Free || label[start] != u32::MAX {
+            continue;
+        }
+        label[start] = count;
+        let mut stack = vec![start];
+        while let Some(u) = stack.pop() {
+            let (x, y) = ((u as i32) % w, (u as i32) / w);
+            for (dx, dy) in mace_core::grid::NEIGHBORS_8 {
+                let (nx, ny) = (x + dx, y + dy);
+                let ok = free(nx, ny) && (dx == 0 || dy == 0 || (free(nx, y) && free(x, ny)));
+                if ok && label[(ny * w + nx) as usize] == u32::MAX {
+                    label[(ny * w + nx) as usize] = count;
+                    stack.push((ny * w + nx) as usize);
+                }
+            }
+        }
+        count += 1;
+    }
+    (label, count as usize)
+}
+
+/// Every public map, MovingAI and ROS: `G_move` on the truth has exactly one component per
+/// free-space component at the default 5 m spacing and at a fine one, whatever the lattice
+/// alone did (issue 14: a 5 m lattice does not pass the 1-cell doors of room-64-64-8).
+#[test]
+fn planning_graphs_keep_every_public_map_connected() {
+    let Some(maps) = shared_maps() else { return };
+    let mut truths = Vec::new();
+    let dir = maps.join("movingai");
+    let mut files: Vec<PathBuf> = fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "map"))
+        .collect();
+    files.sort();
+    for path in files {
+        let truth = movingai::parse(&read(&path)).unwrap_or_else(|e| panic!("{e}"));
+        truths.push((path.file_name().unwrap().to_string_lossy().into_owned(), truth));
+    }
+    for yaml in ["depot.yaml", "tb3_sandbox.yaml"] {
+        let path = maps.join("ros").join(yaml);
+        let meta = ros::RosMapMeta::parse(&read(&path)).unwrap_or_else(|e| panic!("{e}"));
+        let bytes = fs::read(maps.join("ros").join(&meta.image)).expect("ROS image");
+        truths.push((yaml.to_string(), ros::truth_from_image(&meta, &bytes).expect("ROS map")));
+    }
+    assert!(truths.len() >= 7, "only {} maps", truths.len());
+    let mut bridged = Vec::new();
+    for (name, truth) in &truths {
+        let (cell_comp, free_count) = free_components(truth);
+        let res = truth.geometry().resolution_m();
+        let default = (5.0 / res).round() as u32;
+        for spacing in [default, 3] {
+            let g = PlanningGraph::build(truth.geometry(), |i| truth.at(i) == Truth::Free, spacing);
+            let labels = g.component_labels();
+            let mut free_of = BTreeMap::new();
+            let mut graph_of = BTreeMap::new();
+            for v in 0..g.vertex_count() as u32 {
+                let fc = cell_comp[truth.geometry().idx(g.cell(v))];
+                let gc = labels[v as usize];
+                assert_ne!(fc, u32::MAX, "{name}: vertex {v} on a wall");
+                assert_eq!(*free_of.entry(gc).or_insert(fc), fc, "{name} @{spacing}: edge across");
+                assert_eq!(*graph_of.entry(fc).or_insert(gc), gc, "{name} @{spacing}: split");
+            }
+            assert_eq!(graph_of.len(), free_count, "{name} @{spacing}: free area without vertex");
+            let b = g.bridging();
+            println!(
+                "{name} @{spacing} cells: {free_count} free components; lattice {} pieces, \
+                 +{} vertices, +{} edges",
+                b.lattice_components, b.added_vertices, b.bridge_edges
+            );
+            if b.was_needed() {
+                bridged.push(format!("{name}@{spacing}"));
+            }
+        }
+    }
+    assert!(
+        bridged.iter().any(|b| b.starts_with("room-64-64-8.map@")),
+        "the room map needs bridging at 5 m: {bridged:?}"
+    );
 }

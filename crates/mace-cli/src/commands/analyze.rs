@@ -63,7 +63,11 @@ struct VertexJson {
 struct MoveEdgeJson {
     u: u32,
     v: u32,
+    /// The edge's length: the straight segment for a lattice edge, the path through the
+    /// passage for a bridge.
     length_m: f64,
+    /// Whether bridging added it (its ends are not joined by a straight segment).
+    bridge: bool,
     /// `null` for edges outside the largest connected component.
     cfb: Option<f64>,
 }
@@ -116,6 +120,7 @@ fn write_report(
     writeln!(out, "|V|                 {v}")?;
     writeln!(out, "|E_move|            {}", a.move_edges.len())?;
     writeln!(out, "|E_comm|            {}", a.comm_edges.len())?;
+    writeln!(out, "G_move components   {}", connectivity_line(&a.graph.bridging(), spacing_m))?;
     if a.component_vertices != v {
         writeln!(
             out,
@@ -123,10 +128,41 @@ fn write_report(
             a.component_vertices
         )?;
     }
-    writeln!(out, "top-{:.0}% CFB mean    {:.6}", TOP_FRACTION * 100.0, a.cfb_top_mean)?;
+    let cfb_label = format!("top-{:.0}% CFB mean", TOP_FRACTION * 100.0);
+    writeln!(out, "{cfb_label:<20}{:.6}", a.cfb_top_mean)?;
     writeln!(out, "P_encounter         {:.6}", a.p_encounter)?;
     writeln!(out, "time                {secs:.2} s")?;
     Ok(())
+}
+
+/// The components of `G_move` (one per free-space component) and what the lattice alone
+/// had, e.g. `1 (one per free area; the 5 m lattice alone: 45 pieces, joined by 66 bridge
+/// edges)`.
+pub fn connectivity_line(b: &mace_core::planning_graph::Bridging, spacing_m: f64) -> String {
+    let areas = if b.components == 1 {
+        "the free space is one area".to_string()
+    } else {
+        "one per free area; CFB on the largest".to_string()
+    };
+    if !b.was_needed() {
+        return format!("{} ({areas}; the {spacing_m} m lattice alone connects it)", b.components);
+    }
+    let mut added = Vec::new();
+    if b.bridge_edges > 0 {
+        added.push(crate::commands::plural(b.bridge_edges, "bridge edge"));
+    }
+    if b.added_vertices > 0 {
+        added.push(format!(
+            "{} for areas without one",
+            crate::commands::plural_as(b.added_vertices, "vertex", "vertices")
+        ));
+    }
+    format!(
+        "{} ({areas}; the {spacing_m} m lattice alone: {}, so bridging added {})",
+        b.components,
+        crate::commands::plural(b.lattice_components, "piece"),
+        added.join(" and ")
+    )
 }
 
 fn graph_json<'a>(
@@ -144,14 +180,19 @@ fn graph_json<'a>(
             VertexJson { id, cell: [c.x, c.y], x_m, y_m }
         })
         .collect();
+    let lattice_edges = a.graph.bridging().lattice_edges;
+    let weights = a.graph.g_move().edge_weights();
     let move_edges = a
         .move_edges
         .iter()
         .zip(&a.cfb)
-        .map(|(&(u, v), &cfb)| MoveEdgeJson {
+        .zip(weights)
+        .enumerate()
+        .map(|(k, ((&(u, v), &cfb), &cells))| MoveEdgeJson {
             u,
             v,
-            length_m: a.graph.cell(u).dist_cells(a.graph.cell(v)) * geom.resolution_m(),
+            length_m: cells * geom.resolution_m(),
+            bridge: k >= lattice_edges,
             cfb,
         })
         .collect();

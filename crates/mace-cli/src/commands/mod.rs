@@ -39,7 +39,12 @@ pub enum Command {
 
 /// `n` and `noun`, plural unless `n` is 1: "1 trial", "3 trials".
 pub(crate) fn plural(n: usize, noun: &str) -> String {
-    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
+    plural_as(n, noun, &format!("{noun}s"))
+}
+
+/// `n` and `one` or `many`: "1 vertex", "3 vertices".
+pub(crate) fn plural_as(n: usize, one: &str, many: &str) -> String {
+    if n == 1 { format!("1 {one}") } else { format!("{n} {many}") }
 }
 
 /// Runs `command`, writing its report to `out`.
