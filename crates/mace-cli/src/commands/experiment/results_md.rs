@@ -764,6 +764,7 @@ mod tests {
                 resolution_m: 1.0,
                 truth_fnv1a64: "0".into(),
                 config_source: "test".into(),
+                config_layers: Vec::new(),
                 config: mace_sim::SimConfig::default(),
             }],
             seed_base: 0,
