@@ -481,7 +481,11 @@ fn run_writes_every_output() {
     let output = mace_run(&map, &cfg, &out, &["--seeds", "2", "--threads", "2"]);
     let stdout = text(&output.stdout);
     assert!(stdout.contains("mean vs Opportunistic"), "{stdout}");
-    assert_eq!(text(&output.stderr).lines().count(), 6, "one progress line per trial");
+    let stderr = text(&output.stderr);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 7, "the map's values, then one progress line per trial: {stderr}");
+    assert!(lines[0].starts_with("room: 40 x 30 cells of 1 m; config defaults scaled"), "{stderr}");
+    assert!(lines[0].contains("Δc 40 steps, δ 15 steps, graph spacing 3 m (3 cells)"), "{stderr}");
 
     let (header, rows) = read_csv(&out.join("summary.csv"));
     assert_eq!(header, SUMMARY_COLUMNS);
@@ -947,4 +951,120 @@ fn config_errors_name_the_field_once() {
     let out = run(&["--set", "team_size"]);
     assert_bad_input(&out, &["KEY.PATH=VALUE"]);
     assert!(!dir.0.join("never").exists());
+}
+
+/// Issue 14: a lattice coarser than a door leaves the map in pieces; `mace analyze` says so
+/// and `G_move` bridges them (the JSON marks the bridge edges, at their path length), and
+/// `mace run` notes it before the trials.
+#[test]
+fn analyze_reports_bridged_components() {
+    let dir = TempDir::new("analyze-bridge");
+    let mut map = String::new();
+    for y in 0..12 {
+        for x in 0..31 {
+            let wall = x == 0 || y == 0 || x == 30 || y == 11 || (x == 15 && y != 6);
+            map.push(if wall { '#' } else { '.' });
+        }
+        map.push('\n');
+    }
+    let path = dir.file("door.txt", map);
+    let json = dir.0.join("graph.json");
+    let out = mace(&[
+        "analyze",
+        "--map",
+        path_str(&path),
+        "--spacing-m",
+        "5",
+        "--graph-out",
+        path_str(&json),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let line = stdout.lines().find(|l| l.starts_with("G_move components")).expect(&stdout);
+    assert!(line.contains("G_move components   1 (the free space is one area"), "{line}");
+    assert!(line.contains("lattice alone: 2 pieces, so bridging added"), "{line}");
+    assert!(!stdout.contains("largest component"), "{stdout}");
+    let graph: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+    let edges = graph["move_edges"].as_array().unwrap();
+    let bridges: Vec<&serde_json::Value> = edges.iter().filter(|e| e["bridge"] == true).collect();
+    assert!(!bridges.is_empty(), "{edges:?}");
+    for b in bridges {
+        let (u, v) = (b["u"].as_u64().unwrap() as usize, b["v"].as_u64().unwrap() as usize);
+        let cell = |k: usize| graph["vertices"][k]["cell"].as_array().unwrap().clone();
+        let (cu, cv) = (cell(u), cell(v));
+        let dx = cu[0].as_f64().unwrap() - cv[0].as_f64().unwrap();
+        let dy = cu[1].as_f64().unwrap() - cv[1].as_f64().unwrap();
+        assert!(b["length_m"].as_f64().unwrap() > dx.hypot(dy), "a bridge bends through the door");
+        assert!(b["cfb"].as_f64().is_some(), "the bridged graph is one component");
+    }
+    let run_out = dir.0.join("run");
+    let run = mace(&[
+        "run",
+        "--map",
+        path_str(&path),
+        "--set",
+        "windows.graph_spacing_m=5",
+        "--set",
+        "max_steps=1",
+        "--seeds",
+        "1",
+        "--strategy",
+        "mace",
+        "--log",
+        "none",
+        "--out",
+        path_str(&run_out),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let stderr = text(&run.stderr);
+    assert!(
+        stderr.contains(
+            "door: note: on its own the 5 m planning lattice has 2 pieces for 1 free area"
+        ),
+        "{stderr}"
+    );
+}
+
+/// Issue 14: Ctrl-C (SIGINT) says how many trials `summary.csv` keeps and the exact
+/// `--resume` command, exits 130, and leaves no partial log behind; the command completes
+/// the run.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_reports_what_is_kept_and_how_to_resume() {
+    let (dir, map, cfg) = run_fixture("ctrl-c");
+    let out = dir.0.join("cut");
+    let child = Command::new(env!("CARGO_BIN_EXE_mace"))
+        .args(["run", "--map", path_str(&map), "--config", path_str(&cfg)])
+        .args(["--seeds", "6", "--threads", "1", "--log", "summary", "--out", path_str(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start mace");
+    let summary = out.join("summary.csv");
+    let started = std::time::Instant::now();
+    while fs::read_to_string(&summary).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(started.elapsed().as_secs() < 60, "no trial finished in a minute");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(kill.expect("run kill").success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    let rows = fs::read_to_string(&summary).unwrap().lines().count() - 1;
+    let last = stderr.lines().last().unwrap_or_default();
+    let want = format!("interrupted: summary.csv keeps {rows} of 18 trials in {}", path_str(&out));
+    assert!(last.starts_with(&want), "{last:?} vs {want:?}");
+    let command = format!("Finish the run with: mace run --resume --out {}", path_str(&out));
+    assert!(last.ends_with(&command), "{last}");
+    let logs: Vec<String> = fs::read_dir(out.join("trials"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(logs.iter().all(|l| l.ends_with(".mcap")), "partial logs left: {logs:?}");
+    assert_eq!(logs.len(), rows, "a complete log for every kept trial");
+    let resumed = mace(&["run", "--resume", "--out", path_str(&out)]);
+    assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
+    assert_eq!(fs::read_to_string(&summary).unwrap().lines().count(), 19);
 }

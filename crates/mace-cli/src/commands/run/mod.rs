@@ -20,6 +20,7 @@ pub mod csv_out;
 pub mod manifest;
 pub mod merge;
 mod observer;
+pub mod progress;
 pub mod report;
 pub mod resume;
 
@@ -28,17 +29,17 @@ use crate::error::{BadInputExt as _, bad_input};
 use crate::mapload;
 use anyhow::Context as _;
 use csv_out::{Appender, TrialKey, TrialRecord, TrialRow, progress_samples};
-use indicatif::{ProgressBar, ProgressStyle};
 use mace_core::TruthGrid;
+use mace_core::planning_graph::PlanningGraph;
 use mace_sim::{Strategy, Trial, TrialSpec, trial_specs};
 use manifest::{FORMAT_VERSION, LogDetail, MANIFEST_FILE, Manifest, MapEntry, Shard};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::io::{IsTerminal as _, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// Seeds per map and strategy when `--seeds` is not given.
@@ -355,6 +356,69 @@ fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
     Ok((plan, dir))
 }
 
+/// What `mace run` says about a map before its trials: size, resolution, where the config
+/// came from and the values that shape a run, then — when the planning lattice alone splits
+/// the true map's free space — a note that `G_move` bridges it.
+fn describe_map(m: &PlanMap) -> Vec<String> {
+    let e = &m.entry;
+    let c = &e.config;
+    let res = e.resolution_m;
+    let comm = match c.comm {
+        mace_core::comm::CommModel::LineOfSight { range_m } => {
+            format!("line of sight within {range_m} m")
+        }
+        mace_core::comm::CommModel::Disk { range_m } => format!("disk of {range_m} m"),
+        mace_core::comm::CommModel::Attenuation { .. } => {
+            format!("attenuation, reach up to {:.0} m", c.comm.max_range_m())
+        }
+    };
+    let spacing_cells = ((c.windows.graph_spacing_m / res).round() as u32).max(1);
+    let mut lines = vec![format!(
+        "{}: {} x {} cells of {res} m; config {}; {} robots, LiDAR {} m, comm {comm}, Δc {} \
+         steps, δ {} steps, graph spacing {} m ({}), at most {}",
+        e.name,
+        e.cells[0],
+        e.cells[1],
+        e.config_source,
+        c.team_size,
+        c.lidar_range_m,
+        c.windows.interval_steps,
+        c.windows.lookahead_steps,
+        c.windows.graph_spacing_m,
+        super::plural(spacing_cells as usize, "cell"),
+        super::plural(c.max_steps as usize, "step"),
+    )];
+    let free = |i: usize| m.truth.at(i) == mace_core::Truth::Free;
+    let graph = PlanningGraph::build(m.truth.geometry(), free, spacing_cells);
+    let b = graph.bridging();
+    if b.was_needed() {
+        let mut added = Vec::new();
+        if b.bridge_edges > 0 {
+            added.push(format!(
+                "{} through passages narrower than the spacing",
+                super::plural(b.bridge_edges, "bridge edge")
+            ));
+        }
+        if b.added_vertices > 0 {
+            added.push(format!(
+                "{} in areas no lattice vertex reaches",
+                super::plural_as(b.added_vertices, "vertex", "vertices")
+            ));
+        }
+        lines.push(format!(
+            "{}: note: on its own the {} m planning lattice has {} for {}; G_move adds {} \
+             (`mace analyze --map {}` shows the graph)",
+            e.name,
+            c.windows.graph_spacing_m,
+            super::plural(b.lattice_components, "piece"),
+            super::plural(b.components, "free area"),
+            added.join(" and "),
+            shell_quote(&e.spec)
+        ));
+    }
+    lines
+}
+
 /// Fails for zero seeds or a seed range past `u64::MAX`.
 fn check_seeds(seed_base: u64, seeds: u64) -> anyhow::Result<()> {
     if seeds == 0 {
@@ -366,8 +430,14 @@ fn check_seeds(seed_base: u64, seeds: u64) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs one trial, writing its log when the plan asks for one.
-fn run_trial(plan: &RunPlan, dir: &Path, spec: &TrialSpec) -> anyhow::Result<TrialRecord> {
+/// Runs one trial, writing its log when the plan asks for one and publishing its steps to
+/// `slot` for the progress display.
+fn run_trial(
+    plan: &RunPlan,
+    dir: &Path,
+    spec: &TrialSpec,
+    slot: Option<&progress::Slot>,
+) -> anyhow::Result<TrialRecord> {
     let m = &plan.maps[spec.map];
     let key = plan.key(spec);
     let start = mace_sim::trial::start_cell_in(&m.truth, &m.component, spec.seed)
@@ -376,7 +446,7 @@ fn run_trial(plan: &RunPlan, dir: &Path, spec: &TrialSpec) -> anyhow::Result<Tri
     let trial = Trial::new(&m.entry.name, &m.truth, start, cfg, spec.strategy, spec.seed)
         .with_context(|| format!("{key}: cannot set up the trial"))?;
     let result = if plan.log == LogDetail::None {
-        trial.run(&mut ())
+        trial.run(&mut progress::TickObserver::new(slot, &mut ()))
     } else {
         let path = plan.log_path(dir, spec);
         let mut log = observer::McapObserver::create(
@@ -386,60 +456,11 @@ fn run_trial(plan: &RunPlan, dir: &Path, spec: &TrialSpec) -> anyhow::Result<Tri
             cfg.step_duration_s,
             plan.log,
         )?;
-        let result = trial.run(&mut log);
+        let result = trial.run(&mut progress::TickObserver::new(slot, &mut log));
         log.finish()?;
         result
     };
     Ok(TrialRecord { row: TrialRow::from_result(&result), progress: progress_samples(&result) })
-}
-
-/// Reports trials as they end: a progress bar with ETA on a terminal, one line per trial
-/// otherwise (logs, CI, cluster jobs).
-struct Progress {
-    bar: Option<ProgressBar>,
-    total: usize,
-    done: AtomicUsize,
-}
-
-impl Progress {
-    fn new(total: usize) -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let bar = ProgressBar::new(total as u64);
-            if let Ok(style) = ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:30}] {pos}/{len} trials, ETA {eta}  {wide_msg}",
-            ) {
-                bar.set_style(style.progress_chars("=> "));
-            }
-            bar
-        });
-        Self { bar, total, done: AtomicUsize::new(0) }
-    }
-
-    fn trial_done(&self, record: &TrialRecord) {
-        let n = self.done.fetch_add(1, Ordering::Relaxed) + 1;
-        let row = &record.row;
-        let what = if row.finished {
-            format!("finished at step {}", row.steps)
-        } else {
-            format!("unfinished after {} steps", row.steps)
-        };
-        match &self.bar {
-            Some(bar) => {
-                bar.set_message(format!("{}: {what}", row.key));
-                bar.inc(1);
-            }
-            None => eprintln!(
-                "[{n}/{}] {}: {what}, shared coverage {:.3}, {:.1} s",
-                self.total, row.key, row.shared_coverage, row.wall_s
-            ),
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
 }
 
 /// Runs `mace run`.
@@ -454,12 +475,18 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    progress::interrupt::install();
     let (plan, dir, done) = if args.resume {
         resume::prepare(args)?
     } else {
         let (plan, dir) = start_fresh(args)?;
         (plan, dir, BTreeMap::new())
     };
+    for m in &plan.maps {
+        for line in describe_map(m) {
+            let _ = writeln!(std::io::stderr(), "{line}");
+        }
+    }
     let specs = plan.specs();
     let done_in_order: Vec<&TrialRecord> =
         specs.iter().filter_map(|s| done.get(&plan.key(s))).collect();
@@ -475,7 +502,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         }
     }
     if args.resume {
-        eprintln!(
+        let _ = writeln!(
+            std::io::stderr(),
             "resuming {}: {} of {} done, {} to run",
             dir.display(),
             done.len(),
@@ -488,22 +516,43 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         .num_threads(threads)
         .build()
         .context("cannot start the worker threads")?;
-    let progress = Progress::new(todo.len());
+    let progress = progress::Progress::new(&plan, &todo, threads);
+    progress::interrupt::note(&dir, specs.len(), done.len());
     let appender_lock = Mutex::new(&mut appender);
     let started = Instant::now();
-    let results: Vec<anyhow::Result<TrialRecord>> = pool.install(|| {
-        todo.par_iter()
-            .with_max_len(1)
-            .map(|spec| {
-                let record = run_trial(&plan, &dir, spec)?;
-                let mut app =
-                    appender_lock.lock().map_err(|_| anyhow::anyhow!("a trial panicked"))?;
-                app.append(&record)?;
-                drop(app);
-                progress.trial_done(&record);
-                Ok(record)
-            })
-            .collect()
+    let stop = AtomicBool::new(false);
+    let partial_log = |k: usize| {
+        (plan.log != LogDetail::None).then(|| {
+            let mut name = plan.log_path(&dir, &todo[k]).into_os_string();
+            name.push(".part");
+            PathBuf::from(name)
+        })
+    };
+    let results: Vec<anyhow::Result<TrialRecord>> = std::thread::scope(|scope| {
+        scope.spawn(|| progress.watch(&stop, partial_log));
+        // Stops the watcher however the trials end (a panic included), or the scope would
+        // wait for it for ever.
+        let _stop_watch = progress::StopOnDrop(&stop);
+        pool.install(|| {
+            todo.par_iter()
+                .enumerate()
+                .with_max_len(1)
+                .map(|(k, spec)| {
+                    let slot = progress.begin(k);
+                    let record = run_trial(&plan, &dir, spec, slot)?;
+                    // Appended, then no longer running, as one step for an interruption.
+                    progress::interrupt::recording(|| {
+                        let mut app = appender_lock
+                            .lock()
+                            .map_err(|_| anyhow::anyhow!("a trial panicked"))?;
+                        app.append(&record)?;
+                        progress.trial_done(k, slot, &record);
+                        Ok(())
+                    })?;
+                    Ok(record)
+                })
+                .collect()
+        })
     });
     progress.finish();
     let mut new = BTreeMap::new();
@@ -518,6 +567,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         })
         .collect::<anyhow::Result<_>>()?;
     finish_outputs(&dir, &plan.map_names(), &plan.strategies, &all, out)?;
+    progress::interrupt::clear();
     writeln!(
         out,
         "{} in {:.1} s on {}; results in {}",
