@@ -116,8 +116,12 @@ pub fn load_with(spec: &str, table: &[ShippedMap]) -> anyhow::Result<LoadedMap> 
             return Ok(LoadedMap { name: m.name.to_string(), truth, source: MapSource::Shipped });
         }
         if !path.is_file() {
+            let hint = shipped::nearest_in(table, spec)
+                .map(|m| format!("did you mean `{}`? ", m.name))
+                .unwrap_or_default();
             return Err(bad_input(format!(
-                "unknown map `{spec}`: not a shipped map (shipped: {}) nor a path to a {KINDS} file",
+                "unknown map `{spec}`: {hint}not a shipped map (shipped: {}) nor a path to a \
+                 {KINDS} file",
                 shipped::names_in(table)
             )));
         }
@@ -185,6 +189,20 @@ mod tests {
         assert!(msg.starts_with("unknown map `huge`: not a shipped map (shipped: tiny)"), "{msg}");
         let msg = one_line(&load_with("huge", &[]).unwrap_err());
         assert!(msg.contains("(shipped: none)"), "{msg}");
+    }
+
+    #[test]
+    fn a_near_miss_suggests_the_shipped_name() {
+        let table = [
+            ShippedMap { name: "maze", movingai: TINY, description: "test" },
+            ShippedMap { name: "urban", movingai: TINY, description: "test" },
+        ];
+        let msg = one_line(&load_with("maez", &table).unwrap_err());
+        assert!(msg.starts_with("unknown map `maez`: did you mean `maze`? not a shipped"), "{msg}");
+        let msg = one_line(&load_with("Urban", &table).unwrap_err());
+        assert!(msg.contains("did you mean `urban`?"), "{msg}");
+        let msg = one_line(&load_with("atlantis", &table).unwrap_err());
+        assert!(!msg.contains("did you mean"), "{msg}");
     }
 
     #[test]

@@ -56,6 +56,19 @@ pub fn find_in<'a>(table: &'a [ShippedMap], name: &str) -> Option<&'a ShippedMap
     table.iter().find(|m| m.name == name)
 }
 
+/// The map in `table` whose name is nearest to `name`, when it is near enough to be a typo:
+/// the same letters in another case, or at most one edit for every three letters.
+pub fn nearest_in<'a>(table: &'a [ShippedMap], name: &str) -> Option<&'a ShippedMap> {
+    let name = name.to_ascii_lowercase();
+    let limit = (name.chars().count() / 3).max(1);
+    table
+        .iter()
+        .map(|m| (strsim::damerau_levenshtein(&name, m.name), m))
+        .filter(|&(d, _)| d <= limit)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, m)| m)
+}
+
 /// The names in `table`, comma-separated, or `none` for an empty table.
 pub fn names_in(table: &[ShippedMap]) -> String {
     if table.is_empty() {

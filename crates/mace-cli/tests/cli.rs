@@ -1068,3 +1068,62 @@ fn ctrl_c_reports_what_is_kept_and_how_to_resume() {
     assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
     assert_eq!(fs::read_to_string(&summary).unwrap().lines().count(), 19);
 }
+
+/// Issue 14: clap's usage errors are one line like every other error (exit 2), near-miss map
+/// names get the nearest shipped name, a map named twice is said so, help shows every
+/// default, and `vop solve` rounds its figures.
+#[test]
+fn usage_and_name_errors_are_one_line() {
+    let out = mace(&["run", "--map", "maze", "--seeds", "-1"]);
+    assert_bad_input(&out, &["'--seeds <N>'", "expected a whole number (0 or more), got `-1`"]);
+    let out = mace(&["run", "--map", "maze", "--log", "ful"]);
+    assert_bad_input(&out, &["invalid value 'ful'", "none, summary, full", "similar value exists"]);
+    let out = mace(&["analyze"]);
+    assert_bad_input(&out, &["required arguments were not provided: --map <NAME|PATH>"]);
+    let out = mace(&["maps", "extra"]);
+    assert_bad_input(&out, &["unexpected argument 'extra'", "usage: mace maps"]);
+    let out = mace(&["run", "--map", "maez"]);
+    assert_bad_input(&out, &["unknown map `maez`: did you mean `maze`?"]);
+    let out = mace(&["run", "--map", "maze,maze"]);
+    assert_bad_input(&out, &["--map names `maze` twice"]);
+    assert!(!text(&out.stderr).contains("rename"), "{}", text(&out.stderr));
+    let dir = TempDir::new("same-stem");
+    fs::create_dir_all(dir.0.join("a")).unwrap();
+    let a = dir.file("a/room.txt", room_map());
+    let b = dir.file("room.txt", room_map());
+    let out = mace(&["run", "--map", &format!("{},{}", path_str(&a), path_str(&b))]);
+    assert_bad_input(&out, &["are both named `room`", "rename or copy one of the files"]);
+
+    let help = mace(&["--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    assert!(text(&help.stdout).contains("`mace map generate`"), "{}", text(&help.stdout));
+    for (args, option) in [
+        (&["analyze", "--help"][..], "--spacing-m <M>"),
+        (&["analyze", "--help"][..], "--config <FILE>"),
+        (&["analyze", "--help"][..], "--graph-out <PATH>"),
+        (&["run", "--help"][..], "--set <KEY.PATH=VALUE>"),
+        (&["run", "--help"][..], "--config <FILE>"),
+        (&["run", "--help"][..], "--threads <N>"),
+        (&["vop", "solve", "--help"][..], "--max-sinks <N>"),
+        (&["vop", "solve", "--help"][..], "--slack <LENGTH>"),
+        (&["map", "generate", "--help"][..], "--width-m <M>"),
+    ] {
+        let out = mace(args);
+        assert_eq!(out.status.code(), Some(0));
+        // clap wraps long help; an option's text runs to the next option line.
+        let help = text(&out.stdout);
+        let from = help.find(option).unwrap_or_else(|| panic!("{args:?} lacks {option}: {help}"));
+        let rest = &help[from + option.len()..];
+        let end = rest.find("\n  -").unwrap_or(rest.len());
+        assert!(rest[..end].contains("[default: "), "{args:?} {option}: {}", &rest[..end]);
+    }
+
+    let example =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/vop_example.json");
+    let out = mace(&["vop", "solve", path_str(&example)]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let length = stdout.lines().find(|l| l.starts_with("length")).expect(&stdout);
+    let value = length.split_whitespace().nth(1).unwrap();
+    assert!(value.split('.').nth(1).is_none_or(|d| d.len() <= 2), "{length}");
+}

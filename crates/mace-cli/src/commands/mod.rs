@@ -19,7 +19,8 @@ use std::process::ExitCode;
 pub enum Command {
     /// List the maps shipped inside the binary.
     Maps(maps::Args),
-    /// Inspect a map (`mace map show`).
+    /// Render a map to a PNG (`mace map show`) or generate one with a shipped map's
+    /// generator at another size or seed (`mace map generate`).
     Map(map::Args),
     /// Check a MovingAI scenario file's optimal path lengths on a map.
     Scen(scen::Args),
@@ -35,6 +36,26 @@ pub enum Command {
     Run(run::Args),
     /// Combine the shard directories of a `mace run --shard K/N` sweep.
     Merge(merge::Args),
+}
+
+/// A count on the command line (`--seeds`, `--threads`, `--seed-base`): a whole number. With
+/// `allow_negative_numbers` on the argument, `--seeds -1` reaches this parser instead of
+/// clap reading `-1` as an unknown option.
+///
+/// # Errors
+/// Text for clap's one-line report, e.g. ``expected a whole number (0 or more), got `-1` ``.
+pub(crate) fn whole_number(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("expected a whole number (0 or more), got `{text}`"))
+}
+
+/// As [`whole_number`], for `usize` values.
+///
+/// # Errors
+/// As [`whole_number`].
+pub(crate) fn whole_usize(text: &str) -> Result<usize, String> {
+    whole_number(text).and_then(|n| usize::try_from(n).map_err(|e| e.to_string()))
 }
 
 /// `n` and `noun`, plural unless `n` is 1: "1 trial", "3 trials".

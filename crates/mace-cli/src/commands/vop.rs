@@ -45,10 +45,11 @@ pub struct SolveArgs {
     /// Print one machine-readable JSON object instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Slack for the fallback (same unit as the distances); overrides the file's `slack`.
+    /// Slack for the fallback (same unit as the distances) [default: the file's `slack`, or
+    /// no fallback].
     #[arg(long, value_name = "LENGTH")]
     pub slack: Option<f64>,
-    /// How many of the nearest sinks to try; overrides the file's `max_sinks` (default 3).
+    /// How many of the nearest sinks to try [default: the file's `max_sinks`, or 3].
     #[arg(long, value_name = "N")]
     pub max_sinks: Option<usize>,
     /// Also run the exact solver (at most 16 prize nodes) and report the heuristic's share
@@ -114,6 +115,14 @@ fn solve_command(args: &SolveArgs, out: &mut dyn Write) -> Result<()> {
     if args.json { print_json(&report, out) } else { print_text(&report, out) }
 }
 
+/// A prize, length or budget for the text report: at most two decimals, trailing zeros
+/// dropped (`154.57`, `15`, `0.5`). `--json` keeps every digit.
+fn num(v: f64) -> String {
+    let text = format!("{v:.2}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" { "0".to_string() } else { text.to_string() }
+}
+
 fn print_text(r: &Report<'_>, out: &mut dyn Write) -> Result<()> {
     let inst = &r.file.instance;
     writeln!(
@@ -124,8 +133,8 @@ fn print_text(r: &Report<'_>, out: &mut dyn Write) -> Result<()> {
         inst.prize_nodes().len(),
         inst.sinks().len()
     )?;
-    let slack = r.file.slack.map_or(String::new(), |s| format!(" (slack {s})"));
-    writeln!(out, "budget      {}{slack}", inst.budget())?;
+    let slack = r.file.slack.map_or(String::new(), |s| format!(" (slack {})", num(s)));
+    writeln!(out, "budget      {}{slack}", num(inst.budget()))?;
     match &r.solution {
         Some(s) => {
             let kind = match s.kind {
@@ -135,8 +144,8 @@ fn print_text(r: &Report<'_>, out: &mut dyn Write) -> Result<()> {
             let route: Vec<String> = s.route.iter().map(usize::to_string).collect();
             writeln!(out, "kind        {kind}")?;
             writeln!(out, "route       {}", route.join(" -> "))?;
-            writeln!(out, "prize       {}", s.prize)?;
-            writeln!(out, "length      {}", s.length)?;
+            writeln!(out, "prize       {}", num(s.prize))?;
+            writeln!(out, "length      {}", num(s.length))?;
         }
         None => {
             let why = if r.file.slack.is_some() {
@@ -155,8 +164,8 @@ fn print_text(r: &Report<'_>, out: &mut dyn Write) -> Result<()> {
                 writeln!(
                     out,
                     "exact       prize {} length {} (heuristic {:.1} % of optimal)",
-                    e.prize,
-                    e.length,
+                    num(e.prize),
+                    num(e.length),
                     100.0 * share
                 )?;
             }
@@ -238,6 +247,14 @@ mod tests {
         assert_eq!(route[0], 0);
         assert!(v["length"].as_f64().unwrap() <= 160.0);
         assert!(v["prize"].as_f64().unwrap() <= v["exact"]["prize"].as_f64().unwrap() + 1e-9);
+    }
+
+    #[test]
+    fn numbers_round_to_two_decimals() {
+        assert_eq!(num(154.5739363706902), "154.57");
+        assert_eq!(num(15.0), "15");
+        assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(-0.001), "0");
     }
 
     #[test]

@@ -49,11 +49,12 @@ pub const DEFAULT_SEEDS: u64 = 20;
 /// directory's `run.yaml`, and every one given must match it.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Maps, comma-separated: shipped names (`mace maps`) or files (.map, .yaml, .txt).
+    /// Maps, comma-separated: shipped names (`mace maps`) or files (.map, .yaml, .txt)
+    /// [required, unless --resume takes them from run.yaml].
     #[arg(long, value_delimiter = ',', value_name = "NAME|PATH")]
     pub map: Vec<String>,
     /// Seeds per map and strategy: `seed_base .. seed_base + N` [default: 20].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::whole_number, allow_negative_numbers = true)]
     pub seeds: Option<u64>,
     /// Strategies, comma-separated (mace, rendezvous, opportunistic) or `all` [default: all].
     #[arg(long, value_name = "LIST")]
@@ -71,10 +72,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Worker threads [default: all cores]. Results do not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::whole_usize, allow_negative_numbers = true)]
     pub threads: Option<usize>,
     /// First seed [default: 0].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = super::whole_number, allow_negative_numbers = true)]
     pub seed_base: Option<u64>,
     /// MCAP trial logs: none, summary (poses, links, events, metrics) or full [default: full].
     #[arg(long, value_enum, value_name = "DETAIL")]
@@ -297,11 +298,19 @@ fn load_maps(
     let mut maps: Vec<PlanMap> = Vec::new();
     for spec in specs {
         let loaded = mapload::load(spec)?;
-        if maps.iter().any(|m| m.entry.name == loaded.name) {
-            return Err(bad_input(format!(
-                "--map: two maps are named `{}`; rename one file",
-                loaded.name
-            )));
+        if let Some(first) = maps.iter().find(|m| m.entry.name == loaded.name) {
+            let same = first.entry.spec == *spec
+                || matches!(loaded.source, mapload::MapSource::Shipped)
+                    && first.entry.source == loaded.source.describe();
+            return Err(bad_input(if same {
+                format!("--map names `{spec}` twice; give each map once")
+            } else {
+                format!(
+                    "--map: `{}` and `{spec}` are both named `{}` (outputs are named after the \
+                     file name without extension); rename or copy one of the files",
+                    first.entry.spec, loaded.name
+                )
+            }));
         }
         let resolved = config_of(&loaded)?;
         let component = mace_sim::metrics::largest_component(&loaded.truth);
