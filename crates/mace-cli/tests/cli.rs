@@ -1127,3 +1127,19 @@ fn usage_and_name_errors_are_one_line() {
     let value = length.split_whitespace().nth(1).unwrap();
     assert!(value.split('.').nth(1).is_none_or(|d| d.len() <= 2), "{length}");
 }
+
+/// Issue 14: map_server requires `origin: [x, y, yaw]`; a two-value origin is refused with
+/// one line that says how to fix it, by every command that loads maps.
+#[test]
+fn ros_origin_needs_three_values() {
+    let dir = TempDir::new("ros-origin");
+    dir.file("room.pgm", "P2\n3 1\n255\n254 254 254\n");
+    let yaml = dir.file(
+        "room.yaml",
+        ROS_YAML.replace("IMAGE", "room.pgm").replace("[-1.0, 2.0, 0.0]", "[0.0, 0.0]"),
+    );
+    let out = mace(&["map", "show", "--map", path_str(&yaml), "--png", "unused.png"]);
+    assert_bad_input(&out, &[path_str(&yaml), "field `origin`: expected [x, y, yaw]", "add 0.0"]);
+    let out = mace(&["analyze", "--map", path_str(&yaml)]);
+    assert_bad_input(&out, &["field `origin`"]);
+}

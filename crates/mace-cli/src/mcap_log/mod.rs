@@ -23,9 +23,9 @@
 //! leave out plan, frontier and corridor messages that would repeat the topic's previous
 //! one: paths, frontiers, regions and corridors are most of a scene's bytes and change only
 //! when a robot replans or a window is scheduled, while robots move every step (and paths
-//! change about twice as often as frontiers, hence their separate topics). These topics are
-//! added to the file with their first message, so a log that never draws them (a summary
-//! log) does not list them.
+//! change about twice as often as frontiers, hence their separate topics). These topics,
+//! and the grid topics (`/map/truth`, the beliefs), are added to the file with their first
+//! message, so a log that never writes them (a summary log) does not list them.
 
 mod messages;
 mod schemas;
@@ -118,8 +118,11 @@ impl Default for TrialLogOptions {
 /// Channel ids of one log.
 #[derive(Debug)]
 struct Channels {
-    truth: u16,
-    beliefs: Vec<u16>,
+    /// The grid topics' channels, each added with its first message, and their schema,
+    /// added with the first of them: a log without grids (`--log summary`) lists neither.
+    truth: Option<u16>,
+    beliefs: Vec<Option<u16>>,
+    grid_schema: Option<u16>,
     scene: u16,
     /// The channels of the slow scene topics, each added with its first message.
     slow: BTreeMap<SlowTopic, u16>,
@@ -225,7 +228,6 @@ impl<W: Write + Seek> TrialLog<W> {
                 .add_schema(name, schemas::SCHEMA_ENCODING, text.as_bytes())
                 .with_context(|| format!("{label}: cannot write schema {name}"))
         };
-        let grid = schema(schemas::GRID)?;
         let scene = schema(schemas::SCENE_UPDATE)?;
         let tf = schema(schemas::FRAME_TRANSFORMS)?;
         let log = schema(schemas::LOG)?;
@@ -236,10 +238,9 @@ impl<W: Write + Seek> TrialLog<W> {
                 .with_context(|| format!("{label}: cannot write channel {topic}"))
         };
         let channels = Channels {
-            truth: channel(grid, TOPIC_TRUTH)?,
-            beliefs: (0..robot_count)
-                .map(|k| channel(grid, &belief_topic(k)))
-                .collect::<anyhow::Result<_>>()?,
+            truth: None,
+            beliefs: vec![None; robot_count],
+            grid_schema: None,
             scene: channel(scene, TOPIC_SCENE)?,
             slow: BTreeMap::new(),
             scene_schema: scene,
@@ -261,6 +262,27 @@ impl<W: Write + Seek> TrialLog<W> {
         })
     }
 
+    /// Adds the channel of the grid topic `topic` (and the grid schema before the first).
+    fn add_grid_channel(&mut self, topic: &str) -> anyhow::Result<u16> {
+        let label = &self.label;
+        let schema = match self.channels.grid_schema {
+            Some(id) => id,
+            None => {
+                let text = schemas::schema_text(schemas::GRID)
+                    .with_context(|| format!("{label}: no schema text for {}", schemas::GRID))?;
+                let id = self
+                    .writer
+                    .add_schema(schemas::GRID, schemas::SCHEMA_ENCODING, text.as_bytes())
+                    .with_context(|| format!("{label}: cannot write schema {}", schemas::GRID))?;
+                self.channels.grid_schema = Some(id);
+                id
+            }
+        };
+        self.writer
+            .add_channel(schema, topic, MESSAGE_ENCODING, &BTreeMap::new())
+            .with_context(|| format!("{label}: cannot write channel {topic}"))
+    }
+
     /// Log time of `step`, nanoseconds.
     pub fn time_ns(&self, step: u64) -> u64 {
         step.saturating_mul(self.step_ns)
@@ -271,18 +293,20 @@ impl<W: Write + Seek> TrialLog<W> {
     /// # Errors
     /// When the message cannot be written.
     pub fn truth(&mut self, step: u64, truth: &TruthGrid) -> anyhow::Result<()> {
+        let channel = match self.channels.truth {
+            Some(c) => c,
+            None => {
+                let c = self.add_grid_channel(TOPIC_TRUTH)?;
+                self.channels.truth = Some(c);
+                c
+            }
+        };
         let time_ns = self.time_ns(step);
         let mut encoder = GridEncoder::default();
         encoder
             .truth_json(truth, Time::from_ns(time_ns))
             .and_then(|json| {
-                write_message(
-                    &mut self.writer,
-                    &mut self.sequences,
-                    self.channels.truth,
-                    time_ns,
-                    json,
-                )
+                write_message(&mut self.writer, &mut self.sequences, channel, time_ns, json)
             })
             .with_context(|| format!("{}: writing {TOPIC_TRUTH} at step {step}", self.label))
     }
@@ -298,11 +322,19 @@ impl<W: Write + Seek> TrialLog<W> {
     /// message with its chunk (consecutive beliefs of a robot cost it little).
     pub fn belief(&mut self, step: u64, robot: usize, belief: &BeliefGrid) -> anyhow::Result<()> {
         let label = &self.label;
-        let Some(&channel) = self.channels.beliefs.get(robot) else {
+        let Some(&known) = self.channels.beliefs.get(robot) else {
             anyhow::bail!(
                 "{label}: robot {robot} has no belief channel (the log was created for {} robots)",
                 self.channels.beliefs.len()
             );
+        };
+        let channel = match known {
+            Some(c) => c,
+            None => {
+                let c = self.add_grid_channel(&belief_topic(robot))?;
+                self.channels.beliefs[robot] = Some(c);
+                c
+            }
         };
         let time_ns = self.time_ns(step);
         // The encoder's own buffer is the message: it goes to the MCAP writer uncopied.

@@ -491,6 +491,41 @@ fn a_log_file_is_written_and_errors_name_it() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Issue 14: a log that writes no grids (`--log summary`) declares no grid channels and no
+/// grid schema; the first truth or belief message adds its own.
+#[test]
+fn grid_topics_are_declared_with_their_first_message() {
+    let options = TrialLogOptions::default();
+    let mut log = TrialLog::new(Cursor::new(Vec::new()), "s.mcap".into(), 3, &options).unwrap();
+    let metrics = MetricsFrame {
+        global_coverage: 0.5,
+        shared_coverage: 0.25,
+        robot_coverage: &[0.5, 0.5, 0.5],
+        links: 0,
+    };
+    log.metrics(0, &metrics).unwrap();
+    let bytes = log.finish().unwrap().into_inner();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    let topics: Vec<&str> = summary.channels.values().map(|c| c.topic.as_str()).collect();
+    assert!(topics.iter().all(|t| !t.contains("belief") && *t != "/map/truth"), "{topics:?}");
+    assert!(summary.schemas.values().all(|s| s.name != "foxglove.Grid"), "{:?}", summary.schemas);
+
+    let mut log = TrialLog::new(Cursor::new(Vec::new()), "f.mcap".into(), 3, &options).unwrap();
+    let truth = small_truth();
+    log.truth(0, &truth).unwrap();
+    log.belief(0, 2, &BeliefGrid::unknown(*truth.geometry())).unwrap();
+    log.belief(1, 2, &BeliefGrid::unknown(*truth.geometry())).unwrap();
+    let bytes = log.finish().unwrap().into_inner();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    let mut topics: Vec<&str> = summary.channels.values().map(|c| c.topic.as_str()).collect();
+    topics.sort_unstable();
+    assert!(topics.contains(&"/map/truth") && topics.contains(&"/robot_2/belief"), "{topics:?}");
+    assert!(!topics.contains(&"/robot_0/belief"), "robot 0 wrote no belief: {topics:?}");
+    let grids = summary.schemas.values().filter(|s| s.name == "foxglove.Grid").count();
+    assert_eq!(grids, 1, "one grid schema shared by the grid topics");
+    assert_eq!(read_messages(&bytes).len(), 3);
+}
+
 #[test]
 fn bad_options_are_rejected() {
     for options in [

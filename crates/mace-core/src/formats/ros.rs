@@ -208,7 +208,8 @@ fn threshold(map: &Mapping, field: &'static str) -> Result<f64, FormatError> {
     }
 }
 
-/// `origin: [x, y, yaw]` (or `[x, y]`), all finite numbers.
+/// `origin: [x, y, yaw]`, three finite numbers, as map_server requires (it refuses a
+/// two-value origin, so a file with one would not load in ROS either).
 fn origin(v: &Value) -> Result<([f64; 2], f64), FormatError> {
     let expected = || bad("origin", format!("expected [x, y, yaw] in metres, found {}", show(v)));
     let Value::Sequence(items) = v else { return Err(expected()) };
@@ -223,8 +224,15 @@ fn origin(v: &Value) -> Result<([f64; 2], f64), FormatError> {
         }
     }
     match xs[..] {
-        [x, y] => Ok(([x, y], 0.0)),
         [x, y, yaw] => Ok(([x, y], yaw)),
+        [_, _] => Err(bad(
+            "origin",
+            format!(
+                "expected [x, y, yaw] in metres, found {} (map_server needs the yaw too; add \
+                 0.0 for an unrotated map)",
+                show(v)
+            ),
+        )),
         _ => Err(expected()),
     }
 }
@@ -263,8 +271,20 @@ mod tests {
         assert_eq!(m.mode, RosMapMode::Raw);
         let m = RosMapMeta::parse(&YAML.replace("negate: 0", "negate: true")).unwrap();
         assert!(m.negate);
-        let m = RosMapMeta::parse(&YAML.replace("[-10.0, -2.5, 0.3]", "[1, 2]")).unwrap();
+        let m = RosMapMeta::parse(&YAML.replace("[-10.0, -2.5, 0.3]", "[1, 2, 0]")).unwrap();
         assert_eq!((m.origin_m, m.origin_yaw_rad), ([1.0, 2.0], 0.0));
+    }
+
+    /// Issue 14: map_server requires three origin values; a two-value origin is refused
+    /// with the fix in the message.
+    #[test]
+    fn a_two_value_origin_is_refused() {
+        let e = RosMapMeta::parse(&YAML.replace("[-10.0, -2.5, 0.3]", "[0.0, 0.0]")).unwrap_err();
+        let text = e.to_string();
+        assert!(text.contains("field `origin`: expected [x, y, yaw]"), "{text}");
+        assert!(text.contains("add 0.0 for an unrotated map"), "{text}");
+        let e = RosMapMeta::parse(&YAML.replace("[-10.0, -2.5, 0.3]", "[1, 2, 3, 4]")).unwrap_err();
+        assert!(e.to_string().contains("field `origin`"), "{e}");
     }
 
     #[test]
