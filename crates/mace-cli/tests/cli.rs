@@ -1143,3 +1143,28 @@ fn ros_origin_needs_three_values() {
     let out = mace(&["analyze", "--map", path_str(&yaml)]);
     assert_bad_input(&out, &["field `origin`"]);
 }
+
+/// Issue 14: `map generate --generator tunnels_modified` refused every size below the
+/// shipped one; its parameters now scale with the area.
+#[test]
+fn map_generate_scales_tunnels_modified_down() {
+    let dir = TempDir::new("generate-small");
+    for (w, h) in [("150", "110"), ("182", "118")] {
+        let path = dir.0.join(format!("t{w}.map"));
+        let out = mace(&[
+            "map",
+            "generate",
+            "--generator",
+            "tunnels_modified",
+            "--width-m",
+            w,
+            "--height-m",
+            h,
+            "--out",
+            path_str(&path),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{w} x {h}: {}", text(&out.stderr));
+        let head = format!("type octile\nheight {h}\nwidth {w}\n");
+        assert!(fs::read_to_string(&path).unwrap().starts_with(&head));
+    }
+}

@@ -1,6 +1,7 @@
 //! `mace map show`: renders a map to a PNG, free white and walls black, `--scale` pixels per
 //! cell. `mace map generate`: runs one of the shipped maps' generators with another size or
-//! seed and writes a MovingAI `.map` (for scaling studies and new benchmark worlds).
+//! seed (its parameters scaled to the area, `mace_core::mapgen::generate_scaled`) and writes
+//! a MovingAI `.map` (for scaling studies and new benchmark worlds).
 //!
 //! Rendering: A render wider or taller than [`render::MAX_SIDE_PX`] is refused when `--scale` is
 //! above 1; at scale 1 the map is shrunk instead by the smallest whole number of cells per
@@ -32,8 +33,8 @@ enum MapCommand {
 /// Arguments of `mace map generate`.
 #[derive(Debug, clap::Args)]
 pub struct GenerateArgs {
-    /// Generator: maze, tunnels, tunnels_modified or urban (the shipped maps' parameters
-    /// apart from size and seed; see maps/README.md).
+    /// Generator: maze, tunnels, tunnels_modified or urban: the shipped map's parameters,
+    /// with its feature counts scaled to the area asked for (see maps/README.md).
     #[arg(long, value_name = "NAME")]
     pub generator: String,
     /// Width in metres (= cells) [default: the shipped map's].
@@ -77,47 +78,17 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
 }
 
 fn generate(args: &GenerateArgs, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
-    use mace_core::mapgen::{maze, tunnels, urban};
-    let truth = match args.generator.as_str() {
-        "maze" => {
-            let d = maze::MazeParams::default();
-            let p = maze::MazeParams {
-                width_m: args.width_m.unwrap_or(d.width_m),
-                height_m: args.height_m.unwrap_or(d.height_m),
-                seed: args.seed.unwrap_or(d.seed),
-                ..d
-            };
-            maze::generate(&p)
-        }
-        "tunnels" | "tunnels_modified" => {
-            let mut p = tunnels::TunnelsModifiedParams::default();
-            let t = &mut p.base;
-            t.width_m = args.width_m.unwrap_or(t.width_m);
-            t.height_m = args.height_m.unwrap_or(t.height_m);
-            t.seed = args.seed.unwrap_or(t.seed);
-            if args.generator == "tunnels" {
-                tunnels::generate(&p.base)
-            } else {
-                tunnels::generate_modified(&p)
-            }
-        }
-        "urban" => {
-            let d = urban::UrbanParams::default();
-            let p = urban::UrbanParams {
-                width_m: args.width_m.unwrap_or(d.width_m),
-                height_m: args.height_m.unwrap_or(d.height_m),
-                seed: args.seed.unwrap_or(d.seed),
-                ..d
-            };
-            urban::generate(&p)
-        }
-        other => {
-            return Err(bad_input(format!(
-                "unknown generator `{other}` (expected maze, tunnels, tunnels_modified or urban)"
-            )));
-        }
-    }
-    .map_err(|e| bad_input(format!("generator `{}`: {e}", args.generator)))?;
+    let name = args.generator.as_str();
+    let Some(shipped) = mace_core::mapgen::generate_shipped(name) else {
+        return Err(bad_input(format!(
+            "unknown generator `{name}` (expected maze, tunnels, tunnels_modified or urban)"
+        )));
+    };
+    let width_m = args.width_m.unwrap_or(shipped.width());
+    let height_m = args.height_m.unwrap_or(shipped.height());
+    let truth = mace_core::mapgen::generate_scaled(name, width_m, height_m, args.seed)
+        .context("a shipped generator")?
+        .map_err(|e| bad_input(format!("generator `{name}` at {width_m} x {height_m} m: {e}")))?;
     let text = mace_core::formats::movingai::write(&truth);
     std::fs::write(&args.out, text)
         .bad_input(|| format!("{}: cannot write", args.out.display()))?;

@@ -60,6 +60,15 @@ impl Default for MazeParams {
 }
 
 impl MazeParams {
+    /// The shipped maze's parameters for a `width_m` x `height_m` map: the room count
+    /// scales with the area ([`super::AreaScale`]); corridor and wall widths and the loop
+    /// share stay. The shipped size gives [`Default`].
+    pub fn scaled_to(width_m: u32, height_m: u32) -> Self {
+        let d = Self::default();
+        let k = super::AreaScale::new((d.width_m, d.height_m), width_m, height_m);
+        Self { width_m, height_m, room_count: k.count(d.room_count, 0), ..d }
+    }
+
     /// Checks every field against its documented range.
     ///
     /// # Errors

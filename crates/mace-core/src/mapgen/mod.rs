@@ -57,6 +57,73 @@ pub fn generate_shipped(name: &str) -> Option<TruthGrid> {
     }
 }
 
+/// Builds the map of generator `name` (one of [`SHIPPED`]) at `width_m` x `height_m` with
+/// the shipped map's parameters scaled to that area (each generator's `scaled_to`) and
+/// `seed` (the shipped one when `None`); `None` for a name not in [`SHIPPED`]. At the
+/// shipped size and seed it is [`generate_shipped`].
+///
+/// # Errors
+/// As the generator's `generate`, e.g. a side outside 16..=8192.
+pub fn generate_scaled(
+    name: &str,
+    width_m: u32,
+    height_m: u32,
+    seed: Option<u64>,
+) -> Option<Result<TruthGrid, MapGenError>> {
+    Some(match name {
+        "maze" => {
+            let mut p = maze::MazeParams::scaled_to(width_m, height_m);
+            p.seed = seed.unwrap_or(p.seed);
+            maze::generate(&p)
+        }
+        "tunnels" => {
+            let mut p = tunnels::TunnelsParams::scaled_to(width_m, height_m);
+            p.seed = seed.unwrap_or(p.seed);
+            tunnels::generate(&p)
+        }
+        "tunnels_modified" => {
+            let mut p = tunnels::TunnelsModifiedParams::scaled_to(width_m, height_m);
+            p.base.seed = seed.unwrap_or(p.base.seed);
+            tunnels::generate_modified(&p)
+        }
+        "urban" => {
+            let mut p = urban::UrbanParams::scaled_to(width_m, height_m);
+            p.seed = seed.unwrap_or(p.seed);
+            urban::generate(&p)
+        }
+        _ => return None,
+    })
+}
+
+/// How a generator's parameters follow the map's area: counts of features (rooms,
+/// chambers, loops, connections, junction tries) grow in proportion to the area, and
+/// everything that sets the local scale (passage widths, spacings, separations, wall
+/// thickness, shares in percent) stays, so a larger map has more of the same structure
+/// rather than larger corridors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct AreaScale {
+    area: u64,
+    shipped_area: u64,
+}
+
+impl AreaScale {
+    /// From a `shipped` size to a `width_m` x `height_m` one.
+    pub fn new(shipped: (u32, u32), width_m: u32, height_m: u32) -> Self {
+        Self {
+            area: u64::from(width_m) * u64::from(height_m),
+            shipped_area: u64::from(shipped.0) * u64::from(shipped.1),
+        }
+    }
+
+    /// `count` scaled with the area, rounded to the nearest, never below `min`; exactly
+    /// `count` at the shipped area.
+    pub fn count(self, count: u32, min: u32) -> u32 {
+        let scaled =
+            (u64::from(count) * self.area * 2 + self.shipped_area) / (2 * self.shipped_area.max(1));
+        (scaled.min(u64::from(u32::MAX)) as u32).max(min)
+    }
+}
+
 /// Why a map could not be generated from the given parameters.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MapGenError {
@@ -239,6 +306,52 @@ mod tests {
                 assert!(section(name).contains(&row), "{name}: README lacks {row}");
             }
         }
+    }
+
+    /// Issue 14: every generator works from a sixteenth to four times its shipped area (and
+    /// at other aspect ratios), with the guarantees of every map, and its scaled parameters
+    /// are its defaults at the shipped size.
+    #[test]
+    fn every_generator_works_at_other_sizes() {
+        let shipped = [(250, 250), (500, 350), (500, 350), (600, 500)];
+        for (name, (w, h)) in SHIPPED.into_iter().zip(shipped) {
+            let at = |w: u32, h: u32| generate_scaled(name, w, h, None).unwrap();
+            assert!(at(w, h).unwrap() == generate_shipped(name).unwrap(), "{name}");
+            // Area factors 1/16, 1/4, 1/2, 2 and 4 at the shipped shape (sides 25 %, 50 %,
+            // 71 %, 141 %, 200 %), then two other shapes.
+            let mut sizes: Vec<(u32, u32)> =
+                [25, 50, 71, 141, 200].iter().map(|&pc| (w * pc / 100, h * pc / 100)).collect();
+            sizes.extend([(w / 3, h), (w, h / 4)]);
+            if name == "tunnels_modified" {
+                sizes.extend([(150, 110), (182, 118)]); // refused before (issue 14)
+            }
+            for (sw, sh) in sizes {
+                let g = at(sw, sh).unwrap_or_else(|e| panic!("{name} {sw} x {sh}: {e}"));
+                assert_eq!((g.width(), g.height()), (sw, sh));
+                let s = map_stats(&g);
+                assert!(s.closed_border && s.three_wide, "{name} {sw} x {sh}");
+                assert_eq!(s.free_components, 1, "{name} {sw} x {sh}");
+                let share = g.free_count() * 100 / g.len();
+                assert!((5..=80).contains(&share), "{name} {sw} x {sh}: {share} % free");
+            }
+        }
+        // Counts follow the area: four times the area, about four times the connections.
+        let big = tunnels::TunnelsModifiedParams::scaled_to(1000, 700);
+        assert_eq!(big.connection_count, 20);
+        let small = tunnels::TunnelsModifiedParams::scaled_to(150, 110);
+        assert_eq!((small.connection_count, small.base.chamber_count), (1, 0));
+        assert_eq!(maze::MazeParams::scaled_to(500, 500).room_count, 12);
+        assert!(generate_scaled("atlantis", 100, 100, None).is_none());
+        assert!(generate_scaled("maze", 8, 100, None).unwrap().is_err(), "a side below 16");
+    }
+
+    #[test]
+    fn area_scale_is_exact_at_the_shipped_size() {
+        let k = AreaScale::new((500, 350), 500, 350);
+        assert_eq!((k.count(5, 0), k.count(3000, 100)), (5, 3000));
+        let quarter = AreaScale::new((500, 350), 250, 175);
+        assert_eq!((quarter.count(5, 0), quarter.count(2, 0)), (1, 1));
+        assert_eq!(quarter.count(1, 3), 3, "the minimum holds");
     }
 
     #[test]

@@ -100,6 +100,26 @@ impl Default for TunnelsParams {
 }
 
 impl TunnelsParams {
+    /// The shipped tunnels' parameters for a `width_m` x `height_m` map
+    /// ([`super::AreaScale`]): the junction tries, local loops and chambers scale with the
+    /// area, so the junction density stays; tunnel and chamber widths, the junction spacing
+    /// and the clearance stay. The edge margin shrinks only where the map is too small for
+    /// it. The shipped size gives [`Default`].
+    pub fn scaled_to(width_m: u32, height_m: u32) -> Self {
+        let d = Self::default();
+        let k = super::AreaScale::new((d.width_m, d.height_m), width_m, height_m);
+        let max_margin = (width_m.min(height_m).max(3) - 1) / 2;
+        Self {
+            width_m,
+            height_m,
+            junction_margin_m: d.junction_margin_m.min(max_margin).max(1),
+            junction_attempts: k.count(d.junction_attempts, 100),
+            local_loops: k.count(d.local_loops, 0),
+            chamber_count: k.count(d.chamber_count, 0),
+            ..d
+        }
+    }
+
     /// Checks every field against its documented range.
     ///
     /// # Errors
@@ -165,6 +185,20 @@ impl Default for TunnelsModifiedParams {
 }
 
 impl TunnelsModifiedParams {
+    /// The shipped modified tunnels' parameters for a `width_m` x `height_m` map: the base
+    /// network as [`TunnelsParams::scaled_to`] and the number of connections with the area
+    /// (at least one), so their density stays; their width, longest span and separation
+    /// stay. The shipped size gives [`Default`].
+    pub fn scaled_to(width_m: u32, height_m: u32) -> Self {
+        let d = Self::default();
+        let k = super::AreaScale::new((d.base.width_m, d.base.height_m), width_m, height_m);
+        Self {
+            base: TunnelsParams::scaled_to(width_m, height_m),
+            connection_count: k.count(d.connection_count, 1),
+            ..d
+        }
+    }
+
     /// Checks every field (and the base network's) against its documented range.
     ///
     /// # Errors

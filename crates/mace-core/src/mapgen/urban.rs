@@ -107,6 +107,14 @@ impl Default for UrbanParams {
 }
 
 impl UrbanParams {
+    /// The shipped city's parameters for a `width_m` x `height_m` map. Every feature is a
+    /// share of the street segments or blocks, and blocks have a fixed pitch, so only the
+    /// size changes: a larger map has more blocks of the same kind. The shipped size gives
+    /// [`Default`].
+    pub fn scaled_to(width_m: u32, height_m: u32) -> Self {
+        Self { width_m, height_m, ..Self::default() }
+    }
+
     /// Checks every field against its documented range.
     ///
     /// # Errors
