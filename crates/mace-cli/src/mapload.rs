@@ -107,7 +107,24 @@ pub fn load(spec: &str) -> anyhow::Result<LoadedMap> {
 
 /// [`load`] with an explicit table of shipped maps (tests use their own).
 pub fn load_with(spec: &str, table: &[ShippedMap]) -> anyhow::Result<LoadedMap> {
+    if spec.trim().is_empty() {
+        return Err(bad_input(
+            "--map: an empty map name (two commas in a row, or one at the start or end?)",
+        ));
+    }
     let path = Path::new(spec);
+    // `--map maze.map` with no such file: the shipped map is named without an extension.
+    if kind_of(path).is_some()
+        && !path.exists()
+        && let Some(stem) = path.file_stem().and_then(|s| s.to_str())
+        && !spec.contains(['/', '\\'])
+        && let Some(m) = shipped::find_in(table, stem)
+    {
+        return Err(bad_input(format!(
+            "{spec}: no such file; the shipped map is `--map {}`, without an extension",
+            m.name
+        )));
+    }
     let looks_like_path = kind_of(path).is_some() || spec.contains(['/', '\\']);
     if !looks_like_path {
         if let Some(m) = shipped::find_in(table, spec) {
@@ -203,6 +220,15 @@ mod tests {
         assert!(msg.contains("did you mean `urban`?"), "{msg}");
         let msg = one_line(&load_with("atlantis", &table).unwrap_err());
         assert!(!msg.contains("did you mean"), "{msg}");
+    }
+
+    #[test]
+    fn a_shipped_name_with_an_extension_or_an_empty_name_is_explained() {
+        let table = [ShippedMap { name: "maze", movingai: TINY, description: "test" }];
+        let msg = one_line(&load_with("maze.map", &table).unwrap_err());
+        assert!(msg.contains("the shipped map is `--map maze`, without an extension"), "{msg}");
+        let msg = one_line(&load_with("", &table).unwrap_err());
+        assert!(msg.contains("empty map name"), "{msg}");
     }
 
     #[test]

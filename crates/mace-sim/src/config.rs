@@ -291,7 +291,15 @@ impl SimConfig {
         }
         pos("lidar_range_m", self.lidar_range_m)?;
         pos("gain_range_m", self.gain_range_m)?;
-        self.comm.validate().map_err(|p| ConfigError::new("comm", p))?;
+        self.comm.validate().map_err(|p| {
+            // The model names the field first (`range_m must be positive, got -5`).
+            match p.split_once(' ') {
+                Some((name, rest)) if name.chars().all(|c| c.is_ascii_lowercase() || c == '_') => {
+                    ConfigError::new(&format!("comm.{name}"), rest)
+                }
+                _ => ConfigError::new("comm", p),
+            }
+        })?;
         pos("speed_m_per_step", self.speed_m_per_step)?;
         pos("step_duration_s", self.step_duration_s)?;
         if !(self.coverage_target > 0.0 && self.coverage_target <= 1.0) {
@@ -370,7 +378,8 @@ mod tests {
             .unwrap_err();
         assert_eq!(e.field, "windows.lookahead_steps");
         let e = SimConfig::from_yaml("comm:\n  model: disk\n  range_m: -3\n").unwrap_err();
-        assert_eq!(e.field, "comm");
+        assert_eq!(e.field, "comm.range_m");
+        assert_eq!(e.problem, "must be positive, got -3");
         let e = SimConfig::from_yaml("coverage_target: 1.5\n").unwrap_err();
         assert_eq!(e.field, "coverage_target");
     }

@@ -45,7 +45,11 @@ impl ConfigOverlay {
             other => {
                 return Err(ConfigError::new(
                     "",
-                    format!("expected a mapping of config fields, got {}", kind_of(&other)),
+                    format!(
+                        "expected a mapping of config fields such as `team_size: 5`, got {} \
+                         (is this a config file? see docs/config.md)",
+                        kind_of(&other)
+                    ),
                 ));
             }
         };

@@ -78,7 +78,7 @@ pub struct Args {
     #[arg(long, value_name = "S", value_parser = super::whole_number, allow_negative_numbers = true)]
     pub seed_base: Option<u64>,
     /// MCAP trial logs: none, summary (poses, links, events, metrics) or full [default: full].
-    #[arg(long, value_enum, value_name = "DETAIL")]
+    #[arg(long, value_enum, value_name = "DETAIL", ignore_case = true)]
     pub log: Option<LogDetail>,
     /// Run only shard K of N: the trials at positions K-1, K-1+N, … in canonical order.
     #[arg(long, value_name = "K/N")]
@@ -187,7 +187,12 @@ pub fn parse_strategies(list: &str) -> anyhow::Result<Vec<Strategy>> {
     }
     let mut picked = Vec::new();
     for name in list.split(',').filter(|s| !s.trim().is_empty()) {
-        picked.push(name.parse::<Strategy>().bad_input(|| "--strategy")?);
+        if name.trim().eq_ignore_ascii_case("all") {
+            return Err(bad_input(
+                "--strategy: `all` stands alone (it already means every strategy)",
+            ));
+        }
+        picked.push(name.trim().parse::<Strategy>().bad_input(|| "--strategy")?);
     }
     if picked.is_empty() {
         return Err(bad_input("--strategy: empty list (give names or `all`)"));
@@ -627,6 +632,8 @@ mod tests {
         assert_eq!(parse_strategies("ALL").unwrap(), Strategy::ALL);
         assert!(crate::error::is_bad_input(&parse_strategies("mace,nope").unwrap_err()));
         assert!(parse_strategies(",").is_err());
+        let e = crate::error::one_line(&parse_strategies("all,mace").unwrap_err());
+        assert!(e.contains("`all` stands alone"), "{e}");
     }
 
     #[test]

@@ -173,7 +173,7 @@ impl Progress {
             let what = if row.finished {
                 format!("finished at step {}", row.steps)
             } else {
-                format!("unfinished after {} steps", row.steps)
+                format!("unfinished after {}", crate::commands::plural(row.steps as usize, "step"))
             };
             // A closed stderr (`mace run … 2>&1 | head`) must not stop the run.
             let _ = writeln!(
