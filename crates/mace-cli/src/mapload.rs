@@ -107,7 +107,24 @@ pub fn load(spec: &str) -> anyhow::Result<LoadedMap> {
 
 /// [`load`] with an explicit table of shipped maps (tests use their own).
 pub fn load_with(spec: &str, table: &[ShippedMap]) -> anyhow::Result<LoadedMap> {
+    if spec.trim().is_empty() {
+        return Err(bad_input(
+            "--map: an empty map name (two commas in a row, or one at the start or end?)",
+        ));
+    }
     let path = Path::new(spec);
+    // `--map maze.map` with no such file: the shipped map is named without an extension.
+    if kind_of(path).is_some()
+        && !path.exists()
+        && let Some(stem) = path.file_stem().and_then(|s| s.to_str())
+        && !spec.contains(['/', '\\'])
+        && let Some(m) = shipped::find_in(table, stem)
+    {
+        return Err(bad_input(format!(
+            "{spec}: no such file; the shipped map is `--map {}`, without an extension",
+            m.name
+        )));
+    }
     let looks_like_path = kind_of(path).is_some() || spec.contains(['/', '\\']);
     if !looks_like_path {
         if let Some(m) = shipped::find_in(table, spec) {
@@ -116,8 +133,12 @@ pub fn load_with(spec: &str, table: &[ShippedMap]) -> anyhow::Result<LoadedMap> 
             return Ok(LoadedMap { name: m.name.to_string(), truth, source: MapSource::Shipped });
         }
         if !path.is_file() {
+            let hint = shipped::nearest_in(table, spec)
+                .map(|m| format!("did you mean `{}`? ", m.name))
+                .unwrap_or_default();
             return Err(bad_input(format!(
-                "unknown map `{spec}`: not a shipped map (shipped: {}) nor a path to a {KINDS} file",
+                "unknown map `{spec}`: {hint}not a shipped map (shipped: {}) nor a path to a \
+                 {KINDS} file",
                 shipped::names_in(table)
             )));
         }
@@ -185,6 +206,29 @@ mod tests {
         assert!(msg.starts_with("unknown map `huge`: not a shipped map (shipped: tiny)"), "{msg}");
         let msg = one_line(&load_with("huge", &[]).unwrap_err());
         assert!(msg.contains("(shipped: none)"), "{msg}");
+    }
+
+    #[test]
+    fn a_near_miss_suggests_the_shipped_name() {
+        let table = [
+            ShippedMap { name: "maze", movingai: TINY, description: "test" },
+            ShippedMap { name: "urban", movingai: TINY, description: "test" },
+        ];
+        let msg = one_line(&load_with("maez", &table).unwrap_err());
+        assert!(msg.starts_with("unknown map `maez`: did you mean `maze`? not a shipped"), "{msg}");
+        let msg = one_line(&load_with("Urban", &table).unwrap_err());
+        assert!(msg.contains("did you mean `urban`?"), "{msg}");
+        let msg = one_line(&load_with("atlantis", &table).unwrap_err());
+        assert!(!msg.contains("did you mean"), "{msg}");
+    }
+
+    #[test]
+    fn a_shipped_name_with_an_extension_or_an_empty_name_is_explained() {
+        let table = [ShippedMap { name: "maze", movingai: TINY, description: "test" }];
+        let msg = one_line(&load_with("maze.map", &table).unwrap_err());
+        assert!(msg.contains("the shipped map is `--map maze`, without an extension"), "{msg}");
+        let msg = one_line(&load_with("", &table).unwrap_err());
+        assert!(msg.contains("empty map name"), "{msg}");
     }
 
     #[test]

@@ -585,7 +585,11 @@ fn run_writes_every_output() {
     let stdout = text(&output.stdout);
     assert!(stdout.contains("change in finish time; negative = faster"), "{stdout}");
     assert!(stdout.contains("95% interval") && stdout.contains("won/lost/tied"), "{stdout}");
-    assert_eq!(text(&output.stderr).lines().count(), 6, "one progress line per trial");
+    let stderr = text(&output.stderr);
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 7, "the map's values, then one progress line per trial: {stderr}");
+    assert!(lines[0].starts_with("room: 40 x 30 cells of 1 m; config defaults scaled"), "{stderr}");
+    assert!(lines[0].contains("Δc 40 steps, δ 15 steps, graph spacing 3 m (3 cells)"), "{stderr}");
 
     let (header, rows) = read_csv(&out.join("summary.csv"));
     assert_eq!(header, SUMMARY_COLUMNS);
@@ -1075,4 +1079,220 @@ fn config_errors_name_the_field_once() {
     let out = run(&["--set", "team_size"]);
     assert_bad_input(&out, &["KEY.PATH=VALUE"]);
     assert!(!dir.0.join("never").exists());
+}
+
+/// Issue 14: a lattice coarser than a door leaves the map in pieces; `mace analyze` says so
+/// and `G_move` bridges them (the JSON marks the bridge edges, at their path length), and
+/// `mace run` notes it before the trials.
+#[test]
+fn analyze_reports_bridged_components() {
+    let dir = TempDir::new("analyze-bridge");
+    let mut map = String::new();
+    for y in 0..12 {
+        for x in 0..31 {
+            let wall = x == 0 || y == 0 || x == 30 || y == 11 || (x == 15 && y != 6);
+            map.push(if wall { '#' } else { '.' });
+        }
+        map.push('\n');
+    }
+    let path = dir.file("door.txt", map);
+    let json = dir.0.join("graph.json");
+    let out = mace(&[
+        "analyze",
+        "--map",
+        path_str(&path),
+        "--spacing-m",
+        "5",
+        "--graph-out",
+        path_str(&json),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let line = stdout.lines().find(|l| l.starts_with("G_move components")).expect(&stdout);
+    assert!(line.contains("G_move components   1 (the free space is one area"), "{line}");
+    assert!(line.contains("lattice alone: 2 pieces, so bridging added"), "{line}");
+    assert!(!stdout.contains("largest component"), "{stdout}");
+    let graph: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+    let edges = graph["move_edges"].as_array().unwrap();
+    let bridges: Vec<&serde_json::Value> = edges.iter().filter(|e| e["bridge"] == true).collect();
+    assert!(!bridges.is_empty(), "{edges:?}");
+    for b in bridges {
+        let (u, v) = (b["u"].as_u64().unwrap() as usize, b["v"].as_u64().unwrap() as usize);
+        let cell = |k: usize| graph["vertices"][k]["cell"].as_array().unwrap().clone();
+        let (cu, cv) = (cell(u), cell(v));
+        let dx = cu[0].as_f64().unwrap() - cv[0].as_f64().unwrap();
+        let dy = cu[1].as_f64().unwrap() - cv[1].as_f64().unwrap();
+        assert!(b["length_m"].as_f64().unwrap() > dx.hypot(dy), "a bridge bends through the door");
+        assert!(b["cfb"].as_f64().is_some(), "the bridged graph is one component");
+    }
+    let run_out = dir.0.join("run");
+    let run = mace(&[
+        "run",
+        "--map",
+        path_str(&path),
+        "--set",
+        "windows.graph_spacing_m=5",
+        "--set",
+        "max_steps=1",
+        "--seeds",
+        "1",
+        "--strategy",
+        "mace",
+        "--log",
+        "none",
+        "--out",
+        path_str(&run_out),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    let stderr = text(&run.stderr);
+    assert!(
+        stderr.contains(
+            "door: note: on its own the 5 m planning lattice has 2 pieces for 1 free area"
+        ),
+        "{stderr}"
+    );
+}
+
+/// Issue 14: Ctrl-C (SIGINT) says how many trials `summary.csv` keeps and the exact
+/// `--resume` command, exits 130, and leaves no partial log behind; the command completes
+/// the run.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_reports_what_is_kept_and_how_to_resume() {
+    let (dir, map, cfg) = run_fixture("ctrl-c");
+    let out = dir.0.join("cut");
+    let child = Command::new(env!("CARGO_BIN_EXE_mace"))
+        .args(["run", "--map", path_str(&map), "--config", path_str(&cfg)])
+        .args(["--seeds", "6", "--threads", "1", "--log", "summary", "--out", path_str(&out)])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start mace");
+    let summary = out.join("summary.csv");
+    let started = std::time::Instant::now();
+    while fs::read_to_string(&summary).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(started.elapsed().as_secs() < 60, "no trial finished in a minute");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(kill.expect("run kill").success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = text(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    let rows = fs::read_to_string(&summary).unwrap().lines().count() - 1;
+    let last = stderr.lines().last().unwrap_or_default();
+    let want = format!("interrupted: summary.csv keeps {rows} of 18 trials in {}", path_str(&out));
+    assert!(last.starts_with(&want), "{last:?} vs {want:?}");
+    let command = format!("Finish the run with: mace run --resume --out {}", path_str(&out));
+    assert!(last.ends_with(&command), "{last}");
+    let logs: Vec<String> = fs::read_dir(out.join("trials"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(logs.iter().all(|l| l.ends_with(".mcap")), "partial logs left: {logs:?}");
+    assert_eq!(logs.len(), rows, "a complete log for every kept trial");
+    let resumed = mace(&["run", "--resume", "--out", path_str(&out)]);
+    assert_eq!(resumed.status.code(), Some(0), "{}", text(&resumed.stderr));
+    assert_eq!(fs::read_to_string(&summary).unwrap().lines().count(), 19);
+}
+
+/// Issue 14: clap's usage errors are one line like every other error (exit 2), near-miss map
+/// names get the nearest shipped name, a map named twice is said so, help shows every
+/// default, and `vop solve` rounds its figures.
+#[test]
+fn usage_and_name_errors_are_one_line() {
+    let out = mace(&["run", "--map", "maze", "--seeds", "-1"]);
+    assert_bad_input(&out, &["'--seeds <N>'", "expected a whole number (0 or more), got `-1`"]);
+    let out = mace(&["run", "--map", "maze", "--log", "ful"]);
+    assert_bad_input(&out, &["invalid value 'ful'", "none, summary, full", "similar value exists"]);
+    let out = mace(&["analyze"]);
+    assert_bad_input(&out, &["required arguments were not provided: --map <NAME|PATH>"]);
+    let out = mace(&["maps", "extra"]);
+    assert_bad_input(&out, &["unexpected argument 'extra'", "usage: mace maps"]);
+    let out = mace(&["run", "--map", "maez"]);
+    assert_bad_input(&out, &["unknown map `maez`: did you mean `maze`?"]);
+    let out = mace(&["run", "--map", "maze,maze"]);
+    assert_bad_input(&out, &["--map names `maze` twice"]);
+    assert!(!text(&out.stderr).contains("rename"), "{}", text(&out.stderr));
+    let dir = TempDir::new("same-stem");
+    fs::create_dir_all(dir.0.join("a")).unwrap();
+    let a = dir.file("a/room.txt", room_map());
+    let b = dir.file("room.txt", room_map());
+    let out = mace(&["run", "--map", &format!("{},{}", path_str(&a), path_str(&b))]);
+    assert_bad_input(&out, &["are both named `room`", "rename or copy one of the files"]);
+
+    let help = mace(&["--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    assert!(text(&help.stdout).contains("`mace map generate`"), "{}", text(&help.stdout));
+    for (args, option) in [
+        (&["analyze", "--help"][..], "--spacing-m <M>"),
+        (&["analyze", "--help"][..], "--config <FILE>"),
+        (&["analyze", "--help"][..], "--graph-out <PATH>"),
+        (&["run", "--help"][..], "--set <KEY.PATH=VALUE>"),
+        (&["run", "--help"][..], "--config <FILE>"),
+        (&["run", "--help"][..], "--threads <N>"),
+        (&["vop", "solve", "--help"][..], "--max-sinks <N>"),
+        (&["vop", "solve", "--help"][..], "--slack <LENGTH>"),
+        (&["map", "generate", "--help"][..], "--width-m <M>"),
+    ] {
+        let out = mace(args);
+        assert_eq!(out.status.code(), Some(0));
+        // clap wraps long help; an option's text runs to the next option line.
+        let help = text(&out.stdout);
+        let from = help.find(option).unwrap_or_else(|| panic!("{args:?} lacks {option}: {help}"));
+        let rest = &help[from + option.len()..];
+        let end = rest.find("\n  -").unwrap_or(rest.len());
+        assert!(rest[..end].contains("[default: "), "{args:?} {option}: {}", &rest[..end]);
+    }
+
+    let example =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/vop_example.json");
+    let out = mace(&["vop", "solve", path_str(&example)]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let length = stdout.lines().find(|l| l.starts_with("length")).expect(&stdout);
+    let value = length.split_whitespace().nth(1).unwrap();
+    assert!(value.split('.').nth(1).is_none_or(|d| d.len() <= 2), "{length}");
+}
+
+/// Issue 14: map_server requires `origin: [x, y, yaw]`; a two-value origin is refused with
+/// one line that says how to fix it, by every command that loads maps.
+#[test]
+fn ros_origin_needs_three_values() {
+    let dir = TempDir::new("ros-origin");
+    dir.file("room.pgm", "P2\n3 1\n255\n254 254 254\n");
+    let yaml = dir.file(
+        "room.yaml",
+        ROS_YAML.replace("IMAGE", "room.pgm").replace("[-1.0, 2.0, 0.0]", "[0.0, 0.0]"),
+    );
+    let out = mace(&["map", "show", "--map", path_str(&yaml), "--png", "unused.png"]);
+    assert_bad_input(&out, &[path_str(&yaml), "field `origin`: expected [x, y, yaw]", "add 0.0"]);
+    let out = mace(&["analyze", "--map", path_str(&yaml)]);
+    assert_bad_input(&out, &["field `origin`"]);
+}
+
+/// Issue 14: `map generate --generator tunnels_modified` refused every size below the
+/// shipped one; its parameters now scale with the area.
+#[test]
+fn map_generate_scales_tunnels_modified_down() {
+    let dir = TempDir::new("generate-small");
+    for (w, h) in [("150", "110"), ("182", "118")] {
+        let path = dir.0.join(format!("t{w}.map"));
+        let out = mace(&[
+            "map",
+            "generate",
+            "--generator",
+            "tunnels_modified",
+            "--width-m",
+            w,
+            "--height-m",
+            h,
+            "--out",
+            path_str(&path),
+        ]);
+        assert_eq!(out.status.code(), Some(0), "{w} x {h}: {}", text(&out.stderr));
+        let head = format!("type octile\nheight {h}\nwidth {w}\n");
+        assert!(fs::read_to_string(&path).unwrap().starts_with(&head));
+    }
 }
