@@ -75,8 +75,8 @@ pub fn merge(
         let absent: Vec<String> =
             (1..=count).filter(|k| !present.contains(k)).map(|k| format!("{k}/{count}")).collect();
         return Err(bad_input(format!(
-            "the directories leave {} trials of the run out (e.g. {example}); missing shards: {}",
-            missing.len(),
+            "the directories leave {} of the run out (e.g. {example}); missing shards: {}",
+            crate::commands::plural(missing.len(), "trial"),
             if absent.is_empty() {
                 "none (shard counts differ)".to_string()
             } else {
@@ -104,9 +104,9 @@ pub fn merge(
     finish_outputs(out_dir, &names, &reference.strategies, &records, out)?;
     writeln!(
         out,
-        "merged {} trials from {} directories into {}",
-        all.len(),
-        dirs.len(),
+        "merged {} from {} into {}",
+        crate::commands::plural(all.len(), "trial"),
+        crate::commands::plural_as(dirs.len(), "directory", "directories"),
         out_dir.display()
     )?;
     Ok(())

@@ -289,9 +289,9 @@ pub fn print_tables(out: &mut dyn Write, stats: &[MapStats]) -> anyhow::Result<(
             m.strategies.iter().map(|(s, f)| (label(*s).to_string(), *f)).collect();
         writeln!(
             out,
-            "{} (finish step, {} trials):",
+            "{} (finish step, {}):",
             m.map,
-            rows.iter().map(|(_, f)| f.n).sum::<usize>()
+            crate::commands::plural(rows.iter().map(|(_, f)| f.n).sum::<usize>(), "trial")
         )?;
         write!(out, "{}", stats::format_finish_table(&rows))?;
         let vs = rows_vs_opportunistic(m);
