@@ -5,7 +5,7 @@
 //! ([`mace_sim::config::ConfigOverlay`]).
 
 use crate::error::{BadInputExt, bad_input};
-use crate::mapload::{LoadedMap, MapSource};
+use crate::mapload::LoadedMap;
 use mace_sim::SimConfig;
 use mace_sim::config::ConfigOverlay;
 use serde::{Deserialize, Serialize};
@@ -110,7 +110,7 @@ pub fn resolve_with(map: &LoadedMap, overrides: &Overrides) -> anyhow::Result<Re
 
 /// The map's own config and its description.
 fn base_config(map: &LoadedMap) -> anyhow::Result<(SimConfig, String)> {
-    if matches!(map.source, MapSource::Shipped)
+    if map.source.is_shipped()
         && let Some((name, text)) = SHIPPED_CONFIGS.iter().find(|(n, _)| *n == map.name)
     {
         let source = format!("configs/{name}.yaml (embedded)");
@@ -118,7 +118,7 @@ fn base_config(map: &LoadedMap) -> anyhow::Result<(SimConfig, String)> {
         return Ok((config, source));
     }
     Ok((
-        SimConfig::scaled_for(map.truth.geometry().extent_m()),
+        SimConfig::scaled_for(map.truth.geometry().extent_m(), map.truth.geometry().resolution_m()),
         "defaults scaled to the map size".to_string(),
     ))
 }

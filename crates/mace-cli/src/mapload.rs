@@ -45,6 +45,13 @@ pub enum MapSource {
         /// The parsed metadata (thresholds, mode, origin yaw).
         meta: ros::RosMapMeta,
     },
+    /// Another source, resampled to a coarser cell size (`--cell-size`).
+    Resampled {
+        /// Where the fine map came from.
+        from: Box<MapSource>,
+        /// What was done: sizes, resolutions, free areas before and after.
+        note: String,
+    },
     /// An ASCII fixture.
     Ascii {
         /// The file.
@@ -55,6 +62,15 @@ pub enum MapSource {
 }
 
 impl MapSource {
+    /// Whether the map is a shipped one (resampled or not).
+    pub fn is_shipped(&self) -> bool {
+        match self {
+            MapSource::Shipped => true,
+            MapSource::Resampled { from, .. } => from.is_shipped(),
+            _ => false,
+        }
+    }
+
     /// One phrase for reports, e.g. "ROS map maps/depot.yaml + maps/depot.pgm".
     pub fn describe(&self) -> String {
         match self {
@@ -71,6 +87,7 @@ impl MapSource {
             MapSource::Ascii { path, markers } => {
                 format!("ASCII map {} with {} markers", path.display(), markers.len())
             }
+            MapSource::Resampled { from, note } => format!("{}, {note}", from.describe()),
         }
     }
 }

@@ -20,6 +20,7 @@ pub mod paths;
 pub mod planning_graph;
 pub mod plans;
 pub mod regions;
+pub mod resample;
 pub mod scen;
 pub mod sensing;
 pub mod utility;

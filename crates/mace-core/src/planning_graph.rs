@@ -799,37 +799,6 @@ mod tests {
         assert!(!got.is_empty());
     }
 
-    /// Free-space components by the movement rule (8-connected, no corner cutting), as a
-    /// label per cell (`u32::MAX` for blocked cells) and their count; a plain flood fill,
-    /// independent of the graph code.
-    pub(crate) fn free_components(geom: &GridGeometry, free: &[bool]) -> (Vec<u32>, usize) {
-        let (w, h) = (geom.width() as i32, geom.height() as i32);
-        let mut label = vec![u32::MAX; free.len()];
-        let mut count = 0;
-        let at = |x: i32, y: i32| x >= 0 && y >= 0 && x < w && y < h && free[(y * w + x) as usize];
-        for start in 0..free.len() {
-            if !free[start] || label[start] != u32::MAX {
-                continue;
-            }
-            let mut stack = vec![start];
-            label[start] = count;
-            while let Some(u) = stack.pop() {
-                let (x, y) = ((u as i32) % w, (u as i32) / w);
-                for (dx, dy) in crate::grid::NEIGHBORS_8 {
-                    let (nx, ny) = (x + dx, y + dy);
-                    let ok = at(nx, ny) && (dx == 0 || dy == 0 || (at(nx, y) && at(x, ny)));
-                    let v = (ny * w + nx) as usize;
-                    if ok && label[v] == u32::MAX {
-                        label[v] = count;
-                        stack.push(v);
-                    }
-                }
-            }
-            count += 1;
-        }
-        (label, count as usize)
-    }
-
     /// The property bridging guarantees: one `G_move` component per free-space component,
     /// every vertex on a free cell, and no edge between two free components.
     pub(crate) fn assert_keeps_the_map_connected(
@@ -839,7 +808,7 @@ mod tests {
         what: &str,
     ) -> PlanningGraph {
         let g = PlanningGraph::build(geom, |i| free[i], spacing);
-        let (cell_comp, free_count) = free_components(geom, free);
+        let (cell_comp, free_count) = crate::resample::free_component_labels(geom, free);
         let labels = g.component_labels();
         // Free component of each graph component, and graph component of each free one.
         let mut free_of = std::collections::BTreeMap::new();

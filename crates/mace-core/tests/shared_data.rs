@@ -105,35 +105,10 @@ fn ros_maps_load_with_their_geometry() {
     }
 }
 
-/// Free-space components by the movement rule (8-connected, no corner cutting): a plain
-/// flood fill, independent of the graph code. Returns a label per cell and the count.
+/// Free-space components of the truth by the movement rule: a label per cell and the count.
 fn free_components(truth: &mace_core::TruthGrid) -> (Vec<u32>, usize) {
-    let (w, h) = (truth.width() as i32, truth.height() as i32);
-    let free = |x: i32, y: i32| {
-        x >= 0 && y >= 0 && x < w && y < h && truth.at((y * w + x) as usize) == Truth::Free
-    };
-    let mut label = vec![u32::MAX; truth.len()];
-    let mut count = 0u32;
-    for start in 0..truth.len() {
-        if truth.at(start) != Truth::Free || label[start] != u32::MAX {
-            continue;
-        }
-        label[start] = count;
-        let mut stack = vec![start];
-        while let Some(u) = stack.pop() {
-            let (x, y) = ((u as i32) % w, (u as i32) / w);
-            for (dx, dy) in mace_core::grid::NEIGHBORS_8 {
-                let (nx, ny) = (x + dx, y + dy);
-                let ok = free(nx, ny) && (dx == 0 || dy == 0 || (free(nx, y) && free(x, ny)));
-                if ok && label[(ny * w + nx) as usize] == u32::MAX {
-                    label[(ny * w + nx) as usize] = count;
-                    stack.push((ny * w + nx) as usize);
-                }
-            }
-        }
-        count += 1;
-    }
-    (label, count as usize)
+    let free: Vec<bool> = truth.cells().iter().map(|&c| c == Truth::Free).collect();
+    mace_core::resample::free_component_labels(truth.geometry(), &free)
 }
 
 /// Every public map, MovingAI and ROS: `G_move` on the truth has exactly one component per

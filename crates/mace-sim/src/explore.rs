@@ -62,8 +62,20 @@ pub(crate) fn compute_gains(robot: &mut Robot, ws: &mut Workspace) {
 /// auction computes it ahead for every subteam member: a field computed for the same robot,
 /// cell and belief is reused instead of searched again (it would be identical).
 pub(crate) fn compute_robot_field(robot: &Robot, ws: &mut Workspace) {
+    compute_robot_field_within(robot, ws, None);
+}
+
+/// [`compute_robot_field`], exact only within `limit_cells` of the robot when a limit is
+/// given (`exploration.plan_radius_m`): a field already computed for this robot state, full
+/// or limited, is reused; a limited one is never handed to [`compute_robot_field`], which
+/// computes the full field again.
+pub(crate) fn compute_robot_field_within(
+    robot: &Robot,
+    ws: &mut Workspace,
+    limit_cells: Option<f64>,
+) {
     let key = FieldKey::of(robot);
-    if ws.robot_field_key == Some(key) {
+    if ws.robot_field_key == Some(key) && (limit_cells.is_some() || !ws.robot_field_limited) {
         return;
     }
     if let Some((prepared, field)) = ws.prepared_fields.get_mut(robot.id)
@@ -71,9 +83,11 @@ pub(crate) fn compute_robot_field(robot: &Robot, ws: &mut Workspace) {
     {
         std::mem::swap(&mut ws.robot_field, field);
         *prepared = None;
+        ws.robot_field_limited = false;
     } else {
         let belief = &robot.belief;
-        ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[robot.pos], None);
+        ws.robot_field.compute(|i| belief.at(i) == Belief::Free, &[robot.pos], limit_cells);
+        ws.robot_field_limited = limit_cells.is_some();
     }
     ws.robot_field_key = Some(key);
 }
@@ -86,13 +100,28 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
     if ws.frontiers.is_empty() {
         return false;
     }
-    compute_robot_field(robot, ws);
+    // With a planning radius, the field is searched only that far, and what lies beyond
+    // counts as unreachable, unless nothing is reachable within it: then the full field.
+    let mut cut = p.plan_radius_cells;
+    compute_robot_field_within(robot, ws, cut);
+    let within = |ws: &Workspace, cut: Option<f64>, c| {
+        let d = ws.robot_field.cells_at(c);
+        if cut.is_some_and(|l| d > l) { f64::INFINITY } else { d }
+    };
+    let any_reachable =
+        |ws: &Workspace, cut| ws.frontiers.iter().any(|f| within(ws, cut, f.rep).is_finite());
+    if cut.is_some() && !any_reachable(ws, cut) {
+        compute_robot_field(robot, ws);
+        cut = None;
+    }
     // Small groups are noise while larger ones are reachable, but every explorable cell must
     // be seen eventually: with no reachable large group, small ones count too.
-    if !ws.frontiers.iter().any(|f| ws.robot_field.cells_at(f.rep).is_finite())
-        && p.frontier.min_cells > 1
-    {
+    if !any_reachable(ws, cut) && p.frontier.min_cells > 1 {
         collect_frontiers_min(robot, p, ws, t, 1);
+        if cut.is_some() && !any_reachable(ws, cut) {
+            compute_robot_field(robot, ws);
+            cut = None;
+        }
     }
     compute_gains(robot, ws);
     robot.last_frontiers.clone_from(&ws.frontiers);
@@ -114,7 +143,10 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
             &mut ws.region_of,
         );
         ws.d.clear();
-        ws.d.extend(ws.regions.iter().map(|r| ws.robot_field.cells_at(r.point)));
+        for k in 0..ws.regions.len() {
+            let d = within(ws, cut, ws.regions[k].point);
+            ws.d.push(d);
+        }
         robot.plans.claimed_regions(robot.id, &mut ws.claimed);
         let won =
             auction_regions(&ws.regions, &[&ws.d], &ws.claimed, &p.cfg.exploration.region_weights);
@@ -130,14 +162,16 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
     };
 
     // Region alignment needs the distance from the region point to every frontier.
-    let d_robot_to_region = region.map(|q| ws.robot_field.cells_at(q));
+    let d_robot_to_region = region.map(|q| within(ws, cut, q));
     ws.d.clear();
     ws.r.clear();
     ws.s.clear();
     robot.plans.claimed_frontiers(robot.id, &mut ws.claimed);
-    for f in &ws.frontiers {
-        ws.d.push(ws.robot_field.cells_at(f.rep));
-        ws.s.push(spread(f.rep, &ws.claimed));
+    for k in 0..ws.frontiers.len() {
+        let rep = ws.frontiers[k].rep;
+        let d = within(ws, cut, rep);
+        ws.d.push(d);
+        ws.s.push(spread(rep, &ws.claimed));
     }
     match (region, d_robot_to_region) {
         (Some(q), Some(dq)) if dq.is_finite() => {

@@ -19,6 +19,8 @@ pub(crate) struct Params<'a> {
     pub region_radius_cells: f64,
     pub region_done_cells: f64,
     pub spacing_cells: u32,
+    /// `exploration.plan_radius_m` in cells; `None` for no limit.
+    pub plan_radius_cells: Option<f64>,
 }
 
 impl<'a> Params<'a> {
@@ -38,6 +40,8 @@ impl<'a> Params<'a> {
             region_radius_cells: cfg.exploration.region_radius_m / res,
             region_done_cells: cfg.exploration.region_done_radius_m / res,
             spacing_cells: ((cfg.windows.graph_spacing_m / res).round() as u32).max(1),
+            plan_radius_cells: (cfg.exploration.plan_radius_m > 0.0)
+                .then(|| cfg.exploration.plan_radius_m / res),
         }
     }
 

@@ -42,6 +42,8 @@ pub struct Workspace {
     /// [`crate::explore::compute_robot_field`]; other computations go through
     /// [`Self::unkeyed_robot_field`], which clears it.
     pub robot_field_key: Option<FieldKey>,
+    /// Whether `robot_field` was searched only within the planning radius.
+    pub robot_field_limited: bool,
     /// Fields computed for a robot ahead of its planning (the region auction computes every
     /// member's field on the fused map), index = robot; taken by
     /// [`crate::explore::compute_robot_field`] while the key still matches the robot.
@@ -89,6 +91,7 @@ impl Workspace {
             fov: FovScratch::new(),
             robot_field: DistanceField::new(geom),
             robot_field_key: None,
+            robot_field_limited: false,
             prepared_fields: Vec::new(),
             aux_field: DistanceField::new(geom),
             sink_fields: (0..max_sinks).map(|_| DistanceField::new(geom)).collect(),

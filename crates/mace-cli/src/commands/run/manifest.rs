@@ -311,7 +311,7 @@ mod tests {
                         fields: vec!["team_size".into()],
                     },
                 ],
-                config: SimConfig { team_size: 2, ..SimConfig::scaled_for([3.0, 2.0]) },
+                config: SimConfig { team_size: 2, ..SimConfig::scaled_for([3.0, 2.0], 1.0) },
             }],
             seed_base: 0,
             seeds: 2,

@@ -69,6 +69,12 @@ pub struct Args {
     /// the value is read as YAML [default: none].
     #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub set: Vec<String>,
+    /// Run every map at cells of this size, metres, after --config and --set (the config
+    /// field `cell_size_m`): a coarse cell is blocked when any fine cell it covers is, which
+    /// can close narrow passages (a warning says when the free areas change). Not finer than
+    /// a map's own resolution [default: the map's own].
+    #[arg(long, value_name = "METRES")]
+    pub cell_size: Option<f64>,
     /// Output directory [default: runs/<map>[+<map>…]-<YYYYmmdd-HHMMSS> (UTC)].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -92,7 +98,11 @@ pub struct Args {
 impl Args {
     /// `--config` and `--set`, the layers over each map's own config.
     pub fn overrides(&self) -> configload::Overrides {
-        configload::Overrides { file: self.config.clone(), sets: self.set.clone() }
+        let mut sets = self.set.clone();
+        if let Some(c) = self.cell_size {
+            sets.push(format!("cell_size_m={c}"));
+        }
+        configload::Overrides { file: self.config.clone(), sets }
     }
 }
 
@@ -334,7 +344,15 @@ fn load_maps(
                 )
             }));
         }
-        let resolved = config_of(&loaded)?;
+        let mut loaded = loaded;
+        let mut resolved = config_of(&loaded)?;
+        let cell = resolved.config.cell_size_m;
+        let native = loaded.truth.geometry().resolution_m();
+        if cell > 0.0 && (cell - native).abs() > native * 1e-9 {
+            resample(&mut loaded, cell)?;
+            // The map's own config follows the new resolution (scaled defaults).
+            resolved = config_of(&loaded)?;
+        }
         let component = mace_sim::metrics::largest_component(&loaded.truth);
         if component.is_empty() {
             return Err(bad_input(format!("map `{spec}` has no free cell to start from")));
@@ -357,6 +375,54 @@ fn load_maps(
         });
     }
     Ok(maps)
+}
+
+/// Replaces `loaded.truth` by its resampling to `cell_size_m` ([`mace_core::resample`]),
+/// recorded in its source, with a warning on stderr when the number of free areas changed.
+///
+/// # Errors
+/// Bad input when the cell size is finer than the map.
+fn resample(loaded: &mut mapload::LoadedMap, cell_size_m: f64) -> anyhow::Result<()> {
+    let g = *loaded.truth.geometry();
+    let coarse = mace_core::resample::coarsen(&loaded.truth, cell_size_m).map_err(|_| {
+        bad_input(format!(
+            "map `{}`: cell size {cell_size_m} m is finer than the map's own {} m; it can only \
+             be coarser",
+            loaded.name,
+            g.resolution_m()
+        ))
+    })?;
+    let before = mace_core::resample::free_components(&loaded.truth);
+    let after = mace_core::resample::free_components(&coarse);
+    let c = *coarse.geometry();
+    let mut note = format!(
+        "resampled from {} x {} cells of {} m to {} x {} cells of {cell_size_m} m, {} -> {}",
+        g.width(),
+        g.height(),
+        g.resolution_m(),
+        c.width(),
+        c.height(),
+        super::plural(before, "free area"),
+        super::plural(after, "free area"),
+    );
+    if before != after {
+        let _ = writeln!(
+            std::io::stderr(),
+            "{}: warning: at {cell_size_m} m per cell the map has {} instead of {}: \
+             passages narrower than about two cells closed or split (a coarse cell is \
+             blocked when any of its fine cells is)",
+            loaded.name,
+            super::plural(after, "free area"),
+            before
+        );
+        note.push_str(" (changed)");
+    }
+    loaded.source = mapload::MapSource::Resampled {
+        from: Box::new(std::mem::replace(&mut loaded.source, mapload::MapSource::Shipped)),
+        note,
+    };
+    loaded.truth = coarse;
+    Ok(())
 }
 
 /// A fresh run: the plan from the arguments and a new directory holding its `run.yaml`.
