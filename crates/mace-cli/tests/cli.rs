@@ -566,6 +566,8 @@ fn check_mcap(path: &Path, schemas: Option<&Path>) -> LogContents {
         }
         *contents.counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
     }
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary section");
+    contents.declared = summary.channels.values().map(|c| c.topic.clone()).collect();
     contents
 }
 
@@ -575,6 +577,8 @@ struct LogContents {
     counts: std::collections::BTreeMap<String, usize>,
     scene_ids: std::collections::BTreeSet<String>,
     events: Vec<String>,
+    /// Every channel the file declares, with or without messages.
+    declared: std::collections::BTreeSet<String>,
 }
 
 #[test]
@@ -724,6 +728,11 @@ fn run_writes_every_output() {
         counts.keys().all(|t| !t.starts_with("/robot_") && t != "/map/truth" && t != "/corridors"),
         "no beliefs, plans or corridors: {counts:?}"
     );
+    let declared = &contents.declared;
+    assert!(
+        declared.iter().all(|t| !t.ends_with("/belief") && t != "/map/truth"),
+        "issue 14: a summary log declares no grid channel: {declared:?}"
+    );
     assert!(counts["/scene"] > 0 && counts["/events"] > 0 && counts["/metrics"] > 0);
     let ids = &contents.scene_ids;
     assert!(ids.contains("robot_0") && ids.contains("links"), "{ids:?}");
@@ -866,6 +875,20 @@ fn merged_shards_equal_the_unsharded_run() {
     ]);
     assert_bad_input(&out, &["not a shard of the same run", "seeds 0..3 vs 0..4"]);
     assert!(!dir.0.join("m1").exists() && !dir.0.join("m2").exists() && !dir.0.join("m3").exists());
+}
+
+/// The MACE variants write `windows.csv` rows that reconcile with their summary counters,
+/// like the paper's MACE.
+#[test]
+fn variant_windows_reconcile_with_the_summary() {
+    let (dir, map, cfg) = run_fixture("variants");
+    let out = dir.0.join("out");
+    let strategies = "mace-anchor,mace-partner,mace-frontier,mace-cap,mace-adaptive";
+    mace_run(&map, &cfg, &out, &["--seeds", "2", "--log", "none", "--strategy", strategies]);
+    let outcomes = reconcile_windows(&out);
+    for s in strategies.split(',') {
+        assert!(outcomes.keys().any(|k| k.starts_with(&format!("{s} "))), "{s}: {outcomes:?}");
+    }
 }
 
 #[test]
@@ -1235,6 +1258,9 @@ fn usage_and_name_errors_are_one_line() {
         (&["vop", "solve", "--help"][..], "--max-sinks <N>"),
         (&["vop", "solve", "--help"][..], "--slack <LENGTH>"),
         (&["map", "generate", "--help"][..], "--width-m <M>"),
+        (&["experiment", "--help"][..], "--seeds <N>"),
+        (&["experiment", "--help"][..], "--seed-base <S>"),
+        (&["experiment", "--help"][..], "--threads <N>"),
     ] {
         let out = mace(args);
         assert_eq!(out.status.code(), Some(0));
@@ -1295,4 +1321,54 @@ fn map_generate_scales_tunnels_modified_down() {
         let head = format!("type octile\nheight {h}\nwidth {w}\n");
         assert!(fs::read_to_string(&path).unwrap().starts_with(&head));
     }
+}
+
+/// Two rooms joined by a one-cell door in a wall of 1 m cells: at 2 m per cell the door's
+/// coarse cell also covers wall, so the run warns that the free area split, records the
+/// resampling in run.yaml, and still runs on the coarse map. A cell size finer than the map
+/// is refused.
+#[test]
+fn cell_size_resamples_and_warns_when_a_passage_closes() {
+    let dir = TempDir::new("cell-size");
+    let map = dir.file(
+        "rooms.txt",
+        "############\n#....#.....#\n#....#.....#\n#..........#\n#....#.....#\n#....#.....#\n\
+         #....#.....#\n############\n",
+    );
+    let cfg = dir.file("small.yaml", SMALL_CONFIG);
+    let out = dir.0.join("run");
+    let extra =
+        ["--seeds", "1", "--strategy", "opportunistic", "--log", "none", "--cell-size", "2"];
+    let output = mace_run(&map, &cfg, &out, &extra);
+    let stderr = text(&output.stderr);
+    assert!(
+        stderr.contains("rooms: warning: at 2 m per cell the map has 2 free areas instead of 1"),
+        "{stderr}"
+    );
+    let manifest = fs::read_to_string(out.join("run.yaml")).unwrap();
+    assert!(
+        manifest.contains("resampled from 12 x 8 cells of 1 m to 6 x 4 cells of 2 m"),
+        "{manifest}"
+    );
+    assert!(manifest.contains("cell_size_m: 2.0"), "{manifest}");
+    assert!(manifest.contains("resolution_m: 2.0"), "{manifest}");
+
+    // The same map at its own resolution: no warning, no resampling.
+    let out1 = dir.0.join("run1");
+    let extra =
+        ["--seeds", "1", "--strategy", "opportunistic", "--log", "none", "--cell-size", "1"];
+    let output = mace_run(&map, &cfg, &out1, &extra);
+    assert!(!text(&output.stderr).contains("warning"), "{}", text(&output.stderr));
+    assert!(!fs::read_to_string(out1.join("run.yaml")).unwrap().contains("resampled"));
+
+    let finer = mace(&[
+        "run",
+        "--map",
+        path_str(&map),
+        "--cell-size",
+        "0.5",
+        "--out",
+        path_str(&dir.0.join("run2")),
+    ]);
+    assert_bad_input(&finer, &["cell size 0.5 m is finer than the map's own 1 m"]);
 }

@@ -166,9 +166,52 @@ pub fn solve_comm_points(
     scratch: &mut CorridorScratch,
     memo: &mut CommNeighbourMemo,
 ) -> Option<CommPoints> {
+    solve_penalised(graph, model, blocked, c_i, c_j, None, scratch, memo)
+}
+
+/// [`solve_comm_points`] with a cost added to every end point: the pair minimising
+/// `max(d_i(v_i) + penalty[v_i], d_j(v_j) + penalty[v_j])`, exactly (the penalties are
+/// non-negative, so the wavefront runs on the penalised distances unchanged). With every
+/// penalty 0 it is [`solve_comm_points`]. `cost_cells` is the penalised cost. MACE's
+/// productive-meeting-point variant penalises end points far from a frontier.
+///
+/// # Panics
+/// When `penalty` does not hold one value per vertex, or holds a negative or NaN value.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_comm_points_penalised(
+    graph: &PlanningGraph,
+    model: &CommModel,
+    blocked: &impl Fn(Cell) -> bool,
+    c_i: u32,
+    c_j: u32,
+    penalty: &[f64],
+    scratch: &mut CorridorScratch,
+    memo: &mut CommNeighbourMemo,
+) -> Option<CommPoints> {
+    assert_eq!(penalty.len(), graph.vertex_count(), "one penalty per vertex");
+    assert!(penalty.iter().all(|&p| p >= 0.0), "penalties must be non-negative");
+    solve_penalised(graph, model, blocked, c_i, c_j, Some(penalty), scratch, memo)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn solve_penalised(
+    graph: &PlanningGraph,
+    model: &CommModel,
+    blocked: &impl Fn(Cell) -> bool,
+    c_i: u32,
+    c_j: u32,
+    penalty: Option<&[f64]>,
+    scratch: &mut CorridorScratch,
+    memo: &mut CommNeighbourMemo,
+) -> Option<CommPoints> {
     let CorridorScratch { graph: gs, dist_i, dist_j, order, neighbours } = scratch;
     graph.move_distances(c_i, dist_i, gs);
     graph.move_distances(c_j, dist_j, gs);
+    if let Some(p) = penalty {
+        for (d, &p) in dist_i.iter_mut().zip(p).chain(dist_j.iter_mut().zip(p)) {
+            *d += p;
+        }
+    }
     order.clear();
     for v in 0..graph.vertex_count() as u32 {
         if dist_i[v as usize].is_finite() {
@@ -314,6 +357,49 @@ mod tests {
         assert_eq!(c[2], [5.0, 5.0]);
     }
 
+    /// A penalty on end points far from a favoured stretch moves the meeting onto it.
+    #[test]
+    fn penalties_move_the_meeting_points() {
+        let geom = GridGeometry::new(60, 5, 1.0, [0.0, 0.0]).unwrap();
+        let g = PlanningGraph::build(&geom, |_| true, 2);
+        let blocked = |c: Cell| geom.try_idx(c).is_none();
+        let model = CommModel::Disk { range_m: 4.0 };
+        let near = |x: f64| g.nearest_vertex([x, 2.0]).unwrap();
+        let (ci, cj) = (near(0.0), near(59.0));
+        let mut scratch = CorridorScratch::default();
+        let mut memo = CommNeighbourMemo::for_graph(&g);
+        let plain =
+            solve_comm_points(&g, &model, &blocked, ci, cj, &mut scratch, &mut memo).unwrap();
+        assert!((25..=35).contains(&g.cell(plain.v_i).x), "midway: {plain:?}");
+        let zero = vec![0.0; g.vertex_count()];
+        let same = solve_comm_points_penalised(
+            &g,
+            &model,
+            &blocked,
+            ci,
+            cj,
+            &zero,
+            &mut scratch,
+            &mut memo,
+        );
+        assert_eq!(same, Some(plain), "no penalty: the paper's solution");
+        let pen: Vec<f64> = (0..g.vertex_count() as u32)
+            .map(|v| if g.cell(v).x >= 45 { 0.0 } else { 100.0 })
+            .collect();
+        let p = solve_comm_points_penalised(
+            &g,
+            &model,
+            &blocked,
+            ci,
+            cj,
+            &pen,
+            &mut scratch,
+            &mut memo,
+        )
+        .unwrap();
+        assert!(g.cell(p.v_i).x >= 45 && g.cell(p.v_j).x >= 45, "on the favoured stretch: {p:?}");
+    }
+
     fn random_map(w: u32, h: u32, seed: u64, density: u64) -> (GridGeometry, Vec<bool>) {
         let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
         let mut s = seed | 1;
@@ -359,6 +445,23 @@ mod tests {
                 prop_assert_eq!(solve_comm_points(&g, &model, &blocked, x, y, &mut scratch, fresh), want);
                 prop_assert_eq!(solve_comm_points(&g, &model, &blocked, x, y, &mut scratch, &mut memo), want);
             }
+            // Penalised: the wavefront on penalised distances equals a scan of every edge.
+            let pen: Vec<f64> = (0..n).map(|v| f64::from((v.wrapping_mul(2_654_435_761) ^ a) % 7)).collect();
+            let mut gs = GraphScratch::default();
+            let (mut di, mut dj) = (Vec::new(), Vec::new());
+            g.move_distances(ci, &mut di, &mut gs);
+            g.move_distances(cj, &mut dj, &mut gs);
+            let mut want_pen: Option<CommPoints> = None;
+            for &(u, w) in &edges {
+                for (vi, vj) in [(u, w), (w, u)] {
+                    let cost = (di[vi as usize] + pen[vi as usize]).max(dj[vj as usize] + pen[vj as usize]);
+                    if cost.is_finite() && want_pen.is_none_or(|b| cost.total_cmp(&b.cost_cells).then((vi, vj).cmp(&(b.v_i, b.v_j))).is_lt()) {
+                        want_pen = Some(CommPoints { v_i: vi, v_j: vj, cost_cells: cost });
+                    }
+                }
+            }
+            let fresh = &mut CommNeighbourMemo::for_graph(&g);
+            prop_assert_eq!(solve_comm_points_penalised(&g, &model, &blocked, ci, cj, &pen, &mut scratch, fresh), want_pen);
             if let Some(p) = got {
                 let cells = corridor_cells(g.cell(p.v_i), g.cell(p.v_j), &model, 1.0, &blocked, 12);
                 prop_assert!(cells.contains(&g.cell(p.v_i)) && cells.contains(&g.cell(p.v_j)));

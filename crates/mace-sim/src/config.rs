@@ -42,6 +42,11 @@ pub struct SimConfig {
     pub coverage_target: f64,
     /// Give up after this many steps; the trial is then marked unfinished. Default 20000.
     pub max_steps: u64,
+    /// Run the map at this cell size instead of its own resolution, metres (`mace run
+    /// --cell-size`): a coarse cell is blocked when any fine cell it covers is, so narrow
+    /// passages can close (the run warns when the number of free areas changes). Must not be
+    /// finer than the map. Default 0: the map's own resolution.
+    pub cell_size_m: f64,
     /// Frontier extraction.
     pub frontier: FrontierConfig,
     /// Exploration regions and default exploration.
@@ -50,6 +55,9 @@ pub struct SimConfig {
     pub windows: WindowConfig,
     /// MACE's orienteering planner.
     pub vop: VopConfig,
+    /// MACE variants (the `mace-*` strategies): every switch off by default, which is the
+    /// paper's MACE.
+    pub variants: VariantConfig,
 }
 
 /// How frontier cells are grouped into frontiers (SPEC §3).
@@ -84,6 +92,12 @@ pub struct ExplorationConfig {
     /// differs from the map at its last region update by more than this many cells.
     /// Default 400.
     pub map_change_cells: usize,
+    /// A robot choosing a frontier searches its distance field only this far and treats
+    /// frontiers and regions beyond it as unreachable, unless none lies within it (then the
+    /// whole field). An approximation that makes a decision cost `O(radius²)` instead of
+    /// `O(known map)`, for fine maps where robots decide nearly every step. Metres; 0 means
+    /// no limit (exact). Default 0; `scaled_for` sets it on maps finer than 1 m.
+    pub plan_radius_m: f64,
     /// Region utility weights `α_d, α_g, α_s`.
     pub region_weights: RegionWeights,
     /// Frontier utility weights `β_d, β_g, β_r, β_s`.
@@ -131,6 +145,61 @@ pub struct VopConfig {
     pub max_sinks: usize,
 }
 
+/// Where a pair's corridor is anchored when it is computed at an encounter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CorridorAnchor {
+    /// Each robot's aggregate centroid of the regions `clusterAcrossTeam` gives it (the
+    /// paper's Algorithm 3).
+    Centroid,
+    /// Each robot's claimed region point from the latest plans (where it is going to
+    /// explore next), falling back to the centroid's fallback when it claims none.
+    Region,
+}
+
+/// Mechanisms that change MACE (issue 12), each a switch that is off by default. Plain
+/// `mace` reads the switches as given here (all off: the paper's MACE); each `mace-*`
+/// strategy turns its own mechanism on whatever its switch says, and uses the parameters
+/// given here (docs/strategies.md says what each changes and why).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VariantConfig {
+    /// Corridor anchors (`mace-anchor`): `centroid` (the paper) or `region`. Default
+    /// `centroid`.
+    pub anchor: CorridorAnchor,
+    /// Partner-aware pursuit (`mace-partner`): an unforced window is pursued only when the
+    /// straight-line distance from the partner's last known plan (its frontier, else its
+    /// region) to the corridor also fits the budget plus the slack. Default false.
+    pub partner_aware: bool,
+    /// Productive meeting points (`mace-frontier`): the corridor search adds a penalty to
+    /// each end point for its path distance to the nearest fused frontier. Default false.
+    pub frontier_preference: bool,
+    /// Penalty per cell of distance from a corridor end point to the nearest frontier, in
+    /// cells of path cost (dimensionless). Used when `frontier_preference` is on. Default
+    /// 0.5.
+    pub frontier_weight: f64,
+    /// Cap on mandatory trips (`mace-cap`): a robot drops a mandatory rendezvous whose
+    /// corridor is more than `cap_fraction · Δc` steps away; the window then passes as
+    /// missed. Default false.
+    pub cap_trips: bool,
+    /// The cap as a fraction of `windows.interval_steps` (dimensionless, in (0, 1]). Used
+    /// when `cap_trips` is on. Default 0.5.
+    pub cap_fraction: f64,
+}
+
+impl Default for VariantConfig {
+    fn default() -> Self {
+        Self {
+            anchor: CorridorAnchor::Centroid,
+            partner_aware: false,
+            frontier_preference: false,
+            frontier_weight: 0.5,
+            cap_trips: false,
+            cap_fraction: 0.5,
+        }
+    }
+}
+
 impl Default for SimConfig {
     fn default() -> Self {
         Self {
@@ -143,10 +212,12 @@ impl Default for SimConfig {
             step_duration_s: 1.0,
             coverage_target: 0.99,
             max_steps: 20_000,
+            cell_size_m: 0.0,
             frontier: FrontierConfig::default(),
             exploration: ExplorationConfig::default(),
             windows: WindowConfig::default(),
             vop: VopConfig::default(),
+            variants: VariantConfig::default(),
         }
     }
 }
@@ -163,6 +234,7 @@ impl Default for ExplorationConfig {
             region_radius_m: 40.0,
             region_done_radius_m: 30.0,
             map_change_cells: 400,
+            plan_radius_m: 0.0,
             region_weights: RegionWeights::default(),
             frontier_weights: FrontierWeights::default(),
         }
@@ -247,12 +319,26 @@ impl SimConfig {
         serde_yaml::to_string(self).unwrap_or_default()
     }
 
-    /// Defaults scaled to a map of `extent_m = [width, height]` metres: lengths and times
-    /// (`Δc`, `δ`, slack, waits, region radii, `Δm`) grow with the map diagonal relative to
-    /// the 250 m reference, as the paper adjusts them per map.
-    pub fn scaled_for(extent_m: [f64; 2]) -> Self {
+    /// Defaults scaled to a map of `extent_m = [width, height]` metres at `resolution_m`
+    /// metres per cell.
+    ///
+    /// By extent, as the paper adjusts them per map: times (`Δc`, `δ`, slack, waits) and the
+    /// region radii grow with the map diagonal relative to the 250 m reference, by `k`
+    /// (clamped to 0.2–10), and `Δm` with `k²`.
+    ///
+    /// By resolution, for the values that on the 1 m reference are really cell counts: on a
+    /// map finer than 1 m, the frontier's minimum size and maximum extent, the target
+    /// tracking radius, the gain range and the graph spacing keep their share of a map
+    /// smaller than the reference (they are multiplied by the diagonal ratio, unclamped, at
+    /// most 1) but never fall below their reference count of cells; `Δm`, an area, is
+    /// converted from square metres to cells. Finer than 1 m, `exploration.plan_radius_m` becomes `region_done_radius_m` (an
+    /// approximation: see the field). On a 1 m map every one of these stays the reference
+    /// value, so maps at 1 m get what they got before.
+    pub fn scaled_for(extent_m: [f64; 2], resolution_m: f64) -> Self {
         let reference = REFERENCE_EXTENT_M[0].hypot(REFERENCE_EXTENT_M[1]);
-        let k = (extent_m[0].hypot(extent_m[1]) / reference).clamp(0.2, 10.0);
+        let share = extent_m[0].hypot(extent_m[1]) / reference;
+        let k = share.clamp(0.2, 10.0);
+        let r = if resolution_m.is_finite() && resolution_m > 0.0 { resolution_m } else { 1.0 };
         let mut c = SimConfig::default();
         let steps = |v: u64| ((v as f64) * k).round().max(1.0) as u64;
         c.windows.interval_steps = steps(c.windows.interval_steps);
@@ -263,9 +349,27 @@ impl SimConfig {
         c.windows.meeting_timeout_steps = steps(c.windows.meeting_timeout_steps);
         c.exploration.region_radius_m *= k;
         c.exploration.region_done_radius_m *= k;
+        // Δm: 400 cells of 1 m on the reference, an area: k² of it in square metres, then
+        // in cells of this map.
         c.exploration.map_change_cells =
-            ((c.exploration.map_change_cells as f64) * k * k).round() as usize;
+            ((c.exploration.map_change_cells as f64) * k * k / (r * r)).round().max(1.0) as usize;
         c.max_steps = steps(c.max_steps).max(1000);
+        // Lengths that are cell counts on the reference: their share of a smaller map, and
+        // at least the reference's number of cells.
+        let small = if share.is_finite() { share.min(1.0) } else { 1.0 };
+        // Rounded to whole cells of this map (at 1 m: the reference's whole numbers).
+        let cells = |len_m: f64| ((len_m * small).max(len_m * r.min(1.0)) / r).round() * r;
+        c.frontier.max_extent_m = cells(c.frontier.max_extent_m);
+        c.frontier.track_radius_m = cells(c.frontier.track_radius_m);
+        c.gain_range_m = cells(c.gain_range_m);
+        c.windows.graph_spacing_m = cells(c.windows.graph_spacing_m);
+        // Finer than 1 m, a robot moving 1 m per step reaches its target nearly every step:
+        // decisions search the distance field only as far as `d_f`.
+        if r < 1.0 {
+            c.exploration.plan_radius_m = c.exploration.region_done_radius_m;
+        }
+        let min_len_m = cells(c.frontier.min_cells as f64);
+        c.frontier.min_cells = ((min_len_m / r).round() as usize).max(c.frontier.min_cells);
         c
     }
 
@@ -311,10 +415,12 @@ impl SimConfig {
         if self.max_steps == 0 {
             return err("max_steps", "must be at least 1".into());
         }
+        nonneg("cell_size_m", self.cell_size_m)?;
         pos("frontier.max_extent_m", self.frontier.max_extent_m)?;
         nonneg("frontier.track_radius_m", self.frontier.track_radius_m)?;
         pos("exploration.region_radius_m", self.exploration.region_radius_m)?;
         nonneg("exploration.region_done_radius_m", self.exploration.region_done_radius_m)?;
+        nonneg("exploration.plan_radius_m", self.exploration.plan_radius_m)?;
         let rw = &self.exploration.region_weights;
         for (f, v) in [("distance", rw.distance), ("gain", rw.gain), ("spread", rw.spread)] {
             nonneg(&format!("exploration.region_weights.{f}"), v)?;
@@ -340,6 +446,12 @@ impl SimConfig {
         pos("windows.graph_spacing_m", self.windows.graph_spacing_m)?;
         if self.windows.corridor_max_cells < 2 {
             return err("windows.corridor_max_cells", "must be at least 2".into());
+        }
+        if !(self.variants.frontier_weight.is_finite() && self.variants.frontier_weight >= 0.0) {
+            return err("variants.frontier_weight", "must be a finite number ≥ 0".into());
+        }
+        if !(self.variants.cap_fraction > 0.0 && self.variants.cap_fraction <= 1.0) {
+            return err("variants.cap_fraction", "must be in (0, 1]".into());
         }
         if self.vop.max_sinks == 0 {
             return err("vop.max_sinks", "must be at least 1".into());
@@ -416,11 +528,55 @@ mod tests {
 
     #[test]
     fn scaling_follows_the_diagonal() {
-        let c = SimConfig::scaled_for([500.0, 500.0]);
+        let c = SimConfig::scaled_for([500.0, 500.0], 1.0);
         let k = 500f64.hypot(500.0) / 250f64.hypot(250.0);
         assert_eq!(c.windows.interval_steps, (150.0 * k).round() as u64);
         assert!((c.exploration.region_radius_m - 40.0 * k).abs() < 1e-9);
         assert!(c.validate().is_ok());
-        assert_eq!(SimConfig::scaled_for([250.0, 250.0]), SimConfig::default());
+        assert_eq!(SimConfig::scaled_for([250.0, 250.0], 1.0), SimConfig::default());
+    }
+
+    /// At 1 m the cell-count values stay the reference's, whatever the size (a 64 x 64
+    /// MovingAI room); on a 0.05 m ROS map and a 0.1 m office they keep a share of the map
+    /// in metres and at least the reference's cells, and `Δm` is the same area.
+    #[test]
+    fn scaling_follows_the_resolution() {
+        let d = SimConfig::default();
+        let room = SimConfig::scaled_for([64.0, 64.0], 1.0);
+        assert_eq!(room.frontier, d.frontier);
+        assert_eq!((room.gain_range_m, room.windows.graph_spacing_m), (60.0, 5.0));
+        assert!((room.exploration.region_radius_m - 40.0 * 64.0 / 250.0).abs() < 1e-9);
+        assert!(room.validate().is_ok());
+
+        // depot: 604 x 307 cells of 0.05 m; the diagonal ratio is 0.0958 (k, for times, is
+        // clamped to 0.2).
+        let depot = SimConfig::scaled_for([30.2, 15.35], 0.05);
+        let share = 30.2f64.hypot(15.35) / 250f64.hypot(250.0);
+        let whole = |m: f64| (m / 0.05).round() * 0.05;
+        assert!((depot.gain_range_m - whole(60.0 * share)).abs() < 1e-9, "{}", depot.gain_range_m);
+        assert!((depot.gain_range_m - 5.75).abs() < 1e-9);
+        assert!((depot.windows.graph_spacing_m - 0.5).abs() < 1e-9);
+        assert!((depot.frontier.max_extent_m - whole(20.0 * share)).abs() < 1e-9);
+        assert!((depot.frontier.track_radius_m - 0.4).abs() < 1e-9);
+        assert_eq!(depot.frontier.min_cells, 8);
+        // 400 cells x 0.2² = 16 m², in 0.05 m cells.
+        assert_eq!(depot.exploration.map_change_cells, 6400);
+        assert_eq!(depot.windows.interval_steps, 30);
+        assert!((depot.exploration.plan_radius_m - 6.0).abs() < 1e-9);
+        assert_eq!(room.exploration.plan_radius_m, 0.0);
+        assert!(depot.validate().is_ok());
+
+        // A 0.1 m office of 540 x 587 cells.
+        let office = SimConfig::scaled_for([54.0, 58.7], 0.1);
+        let k = 54f64.hypot(58.7) / 250f64.hypot(250.0);
+        assert!((office.gain_range_m - (600.0 * k).round() / 10.0).abs() < 1e-9);
+        assert_eq!(office.frontier.min_cells, (4.0 * k / 0.1).round() as usize);
+        assert_eq!(office.exploration.map_change_cells, (400.0 * k * k / 0.01).round() as usize);
+        assert!(office.validate().is_ok());
+
+        // Very fine: never fewer cells than the reference.
+        let tiny = SimConfig::scaled_for([2.0, 2.0], 0.01);
+        assert!(tiny.gain_range_m >= 60.0 * 0.01 - 1e-12);
+        assert!(tiny.frontier.min_cells >= 4);
     }
 }

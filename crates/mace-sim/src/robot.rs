@@ -64,6 +64,9 @@ pub struct PairWindow {
     /// Whether robot `i` reached the corridor (or its teammate) while pursuing the window;
     /// counted as attended when the window closes.
     pub reached: bool,
+    /// Whether robot `i` dropped this mandatory rendezvous as too long a trip (the
+    /// `mace-cap` variant; never set by the paper's MACE): it no longer plans for it.
+    pub dropped: bool,
     /// Path distance from robot `i` to the corridor when last measured (cells), and the step
     /// of that measurement: a mandatory rendezvous departs just in time from it.
     pub dist_cells: f64,
@@ -208,6 +211,7 @@ impl Robot {
                     last_contact: 0,
                     pursued: false,
                     reached: false,
+                    dropped: false,
                     dist_cells: f64::INFINITY,
                     dist_step: 0,
                 })

@@ -24,7 +24,7 @@ fn small_urban(seed: u64) -> TruthGrid {
 }
 
 fn config_for(truth: &TruthGrid) -> SimConfig {
-    SimConfig::scaled_for(truth.geometry().extent_m())
+    SimConfig::scaled_for(truth.geometry().extent_m(), truth.geometry().resolution_m())
 }
 
 /// Recomputes, independently of the engine, which cells each robot may know, and checks the
@@ -238,8 +238,14 @@ fn pair_schedules_stay_identical() {
     for (truth, seed) in [(small_maze(7), 1), (small_urban(3), 0), (small_urban(4), 2)] {
         let cfg = config_for(&truth);
         let start = start_cell(&truth, seed).unwrap();
-        let r = Trial::new("t", &truth, start, &cfg, Strategy::Mace, seed).unwrap().run(&mut check);
-        assert!(r.finished);
+        // The paper's MACE and every variant (mace-adaptive has all mechanisms on).
+        let variants =
+            ["mace-anchor", "mace-partner", "mace-frontier", "mace-cap", "mace-adaptive"];
+        let variants = variants.map(|n| n.parse::<Strategy>().unwrap());
+        for strategy in std::iter::once(Strategy::Mace).chain(variants) {
+            let r = Trial::new("t", &truth, start, &cfg, strategy, seed).unwrap().run(&mut check);
+            assert!(r.finished, "{strategy}");
+        }
     }
     assert!(
         check.schedules > 0 && check.misses > 0,
@@ -357,4 +363,26 @@ fn window_records_reconcile_with_the_counters() {
     }
     assert!(seen.iter().any(|o| o.met() && *o != WindowOutcome::Met), "a MACE window met");
     assert!(measured > 0, "distances at opening are measured");
+}
+
+/// `exploration.plan_radius_m`: a radius beyond the map changes nothing (every frontier lies
+/// within it, so the limited field decides as the full one does), and a short one still
+/// keeps the invariants and finishes, every strategy.
+#[test]
+fn a_planning_radius_keeps_the_invariants_and_beyond_the_map_changes_nothing() {
+    let truth = small_maze(7);
+    let exact = config_for(&truth);
+    assert_eq!(exact.exploration.plan_radius_m, 0.0);
+    let mut far = exact.clone();
+    far.exploration.plan_radius_m = 1000.0;
+    let mut near = exact.clone();
+    near.exploration.plan_radius_m = 8.0;
+    for strategy in Strategy::ALL {
+        let (a, _) = run_checked(&truth, &exact, strategy, 0);
+        let (b, _) = run_checked(&truth, &far, strategy, 0);
+        assert_eq!(a.deterministic_part(), b.deterministic_part(), "{strategy}");
+        let (c, checker) = run_checked(&truth, &near, strategy, 0);
+        assert!(c.finished, "{strategy}: not finished after {} steps", c.steps);
+        assert_eq!(checker.steps, c.steps);
+    }
 }

@@ -20,7 +20,7 @@
 //! horizon). A robot on a default-exploration target drops it once, at the step a window
 //! opens, so that it reconsiders with the window in mind.
 
-use crate::config::SimConfig;
+use crate::config::{CorridorAnchor, SimConfig, VariantConfig};
 use crate::explore;
 use crate::observer::Event;
 use crate::robot::{Robot, Target, TargetKind, Wait};
@@ -30,6 +30,7 @@ use crate::windows::{PendingWindow, WindowKind, WindowOutcome, WindowRecord};
 use crate::workspace::Workspace;
 use mace_core::corridor::{
     CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points,
+    solve_comm_points_penalised,
 };
 use mace_core::distance_field::DistanceField;
 use mace_core::grid::{Belief, Cell, GridGeometry};
@@ -47,22 +48,94 @@ pub(crate) const INFO: StrategyInfo = StrategyInfo {
 };
 
 /// MACE's hooks. Its schedules are the robots' own (`Robot::windows`, `Robot::wait`); the
-/// hooks keep only the window records, which no decision reads. A variant of MACE in a
-/// sibling file can hold one and forward the hooks it does not change.
+/// hooks keep the window records, which no decision reads, and the variant mechanisms the
+/// trial uses. A variant of MACE in a sibling file can hold one and forward the hooks it
+/// does not change, or build one [`Mace::with_variants`].
 pub(super) struct Mace {
     log: WindowLog,
+    var: Variants,
 }
 
 impl Mace {
-    /// The hooks of one trial with `cfg` on a grid of `geom`.
+    /// The hooks of one trial with `cfg` on a grid of `geom`, with the variant switches of
+    /// `cfg.variants` (all off by default: the paper's MACE).
     pub(super) fn new(cfg: &SimConfig, geom: &GridGeometry) -> Self {
-        Self { log: WindowLog::new(cfg, geom) }
+        Self::with_variants(cfg, geom, Variants::from_config(&cfg.variants))
+    }
+
+    /// The hooks of one trial using the mechanisms `var`.
+    pub(super) fn with_variants(cfg: &SimConfig, geom: &GridGeometry, var: Variants) -> Self {
+        Self { log: WindowLog::new(cfg, geom), var }
+    }
+}
+
+/// The variant mechanisms of one MACE trial (`docs/strategies.md`); [`Variants::PAPER`]
+/// has them all off.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Variants {
+    /// Corridor anchors: the paper's aggregate centroids, or the claimed regions.
+    pub anchor: CorridorAnchor,
+    /// Pursue an unforced window only when the partner's estimate fits too.
+    pub partner_aware: bool,
+    /// Productive meeting points: penalty per cell of distance to the nearest frontier.
+    pub frontier_weight: Option<f64>,
+    /// Drop a mandatory trip longer than this fraction of `Δc`.
+    pub cap_fraction: Option<f64>,
+}
+
+impl Variants {
+    /// The paper's MACE: no variant mechanism.
+    #[cfg(test)]
+    pub const PAPER: Variants = Variants {
+        anchor: CorridorAnchor::Centroid,
+        partner_aware: false,
+        frontier_weight: None,
+        cap_fraction: None,
+    };
+
+    /// The mechanisms `v` switches on, with its parameters.
+    pub fn from_config(v: &VariantConfig) -> Self {
+        Variants {
+            anchor: v.anchor,
+            partner_aware: v.partner_aware,
+            frontier_weight: v.frontier_preference.then_some(v.frontier_weight),
+            cap_fraction: v.cap_trips.then_some(v.cap_fraction),
+        }
+    }
+
+    /// [`Self::from_config`] with corridor anchors at the claimed regions.
+    pub fn anchored(v: &VariantConfig) -> Self {
+        Variants { anchor: CorridorAnchor::Region, ..Self::from_config(v) }
+    }
+
+    /// [`Self::from_config`] with partner-aware pursuit.
+    pub fn partner_aware(v: &VariantConfig) -> Self {
+        Variants { partner_aware: true, ..Self::from_config(v) }
+    }
+
+    /// [`Self::from_config`] with productive meeting points.
+    pub fn frontier_preferring(v: &VariantConfig) -> Self {
+        Variants { frontier_weight: Some(v.frontier_weight), ..Self::from_config(v) }
+    }
+
+    /// [`Self::from_config`] with capped mandatory trips.
+    pub fn capped(v: &VariantConfig) -> Self {
+        Variants { cap_fraction: Some(v.cap_fraction), ..Self::from_config(v) }
+    }
+
+    /// `mace-adaptive`: the combination chosen on the tuning seeds 100–119
+    /// (`docs/tuning.md`, "MACE variants"): of the single mechanisms and the combinations
+    /// tried, partner-aware pursuit alone had the lowest mean change in finish time against
+    /// the paper's MACE over the four shipped maps; adding frontier-preferring corridors,
+    /// region anchors or the cap made that mean worse. The other mechanisms follow `v`.
+    pub fn adaptive(v: &VariantConfig) -> Self {
+        Self::partner_aware(v)
     }
 }
 
 impl StrategyHooks for Mace {
     fn on_contact(&mut self, v: &mut TrialView<'_, '_>, group: &[usize], contact: Contact) {
-        on_contact(v, &mut self.log, group, contact.map_changed);
+        on_contact(v, &mut self.log, group, contact.map_changed, &self.var);
     }
 
     fn after_contacts(&mut self, v: &mut TrialView<'_, '_>) {
@@ -76,7 +149,7 @@ impl StrategyHooks for Mace {
     }
 
     fn plan(&mut self, v: &mut TrialView<'_, '_>, i: usize) -> Option<Route> {
-        plan(v, &mut self.log, i)
+        plan(v, &mut self.log, i, &self.var)
     }
 
     fn on_arrival(&mut self, v: &mut TrialView<'_, '_>, i: usize, target: Target) {
@@ -299,7 +372,13 @@ fn release(r: &mut Robot, j: usize) {
 }
 
 /// Phase 3 for MACE: subteam `group` is in contact at step `t`.
-fn on_contact(v: &mut TrialView<'_, '_>, log: &mut WindowLog, group: &[usize], map_changed: bool) {
+fn on_contact(
+    v: &mut TrialView<'_, '_>,
+    log: &mut WindowLog,
+    group: &[usize],
+    map_changed: bool,
+    var: &Variants,
+) {
     let t = v.t;
     let cfg = v.p.cfg;
     let mut rescheduled = Vec::new();
@@ -324,6 +403,7 @@ fn on_contact(v: &mut TrialView<'_, '_>, log: &mut WindowLog, group: &[usize], m
                     w.missed = 0;
                     w.pursued = false;
                     w.reached = false;
+                    w.dropped = false;
                     release(r, other);
                 }
                 rescheduled.push((a, b, open));
@@ -331,7 +411,7 @@ fn on_contact(v: &mut TrialView<'_, '_>, log: &mut WindowLog, group: &[usize], m
         }
     }
     if map_changed {
-        update_corridors(v, group);
+        update_corridors(v, group, var);
     }
     for (a, b, open) in rescheduled {
         if open && log.window(a, b).forced() {
@@ -344,7 +424,7 @@ fn on_contact(v: &mut TrialView<'_, '_>, log: &mut WindowLog, group: &[usize], m
 
 /// `updateCommPoints` (Algorithm 3) for every pair of `group`, on the leader's fused belief,
 /// after `react::update_regions` left the subteam's regions in the workspace.
-fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
+fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize], var: &Variants) {
     let t = v.t;
     let cfg = v.p.cfg;
     let leader = group[0];
@@ -371,8 +451,21 @@ fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
             }
         })
         .collect();
-    let centroids = cluster_across_team(&regions, &anchors, &fallback);
+    let centroids = match var.anchor {
+        CorridorAnchor::Centroid => cluster_across_team(&regions, &anchors, &fallback),
+        // Variant: where each robot is going, its claimed region.
+        CorridorAnchor::Region => (0..n)
+            .map(|k| {
+                let c = anchors[k].unwrap_or(fallback[k]);
+                [f64::from(c.x), f64::from(c.y)]
+            })
+            .collect(),
+    };
     let graph = PlanningGraph::build(&geom, free, v.p.spacing_cells);
+    // Variant: end points far from every fused frontier cost more.
+    let penalty = var.frontier_weight.and_then(|weight| {
+        frontier_penalty(&graph, &v.ws.frontiers, weight, free, &mut v.ws.aux_field)
+    });
     let labels = graph.component_labels();
     // One memo for all pairs: their wavefronts cross largely the same vertices.
     let mut memo = CommNeighbourMemo::for_graph(&graph);
@@ -388,15 +481,27 @@ fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
             let snap =
                 |c: [f64; 2]| graph.nearest_vertex_where(c, |v| Some(labels[v as usize]) == home);
             let points = match (snap(centroids[a]), snap(centroids[b])) {
-                (Some(va), Some(vb)) => solve_comm_points(
-                    &graph,
-                    &cfg.comm,
-                    &blocked,
-                    va,
-                    vb,
-                    &mut v.ws.corridor,
-                    &mut memo,
-                )
+                (Some(va), Some(vb)) => match &penalty {
+                    None => solve_comm_points(
+                        &graph,
+                        &cfg.comm,
+                        &blocked,
+                        va,
+                        vb,
+                        &mut v.ws.corridor,
+                        &mut memo,
+                    ),
+                    Some(pen) => solve_comm_points_penalised(
+                        &graph,
+                        &cfg.comm,
+                        &blocked,
+                        va,
+                        vb,
+                        pen,
+                        &mut v.ws.corridor,
+                        &mut memo,
+                    ),
+                }
                 .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
                 _ => None,
             };
@@ -436,6 +541,30 @@ fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize]) {
     }
 }
 
+/// Per vertex of `graph`: `weight` times its path distance (cells, on the belief `free`
+/// describes) to the nearest of `frontiers`; a vertex no frontier reaches gets the largest
+/// finite value. `None` without frontiers.
+fn frontier_penalty(
+    graph: &PlanningGraph,
+    frontiers: &[mace_core::frontier::Frontier],
+    weight: f64,
+    free: impl Fn(usize) -> bool,
+    field: &mut DistanceField,
+) -> Option<Vec<f64>> {
+    if frontiers.is_empty() {
+        return None;
+    }
+    let reps: Vec<Cell> = frontiers.iter().map(|f| f.rep).collect();
+    field.compute(free, &reps, None);
+    let mut pen: Vec<f64> =
+        (0..graph.vertex_count() as u32).map(|v| field.cells_at(graph.cell(v))).collect();
+    let worst = pen.iter().copied().filter(|d| d.is_finite()).fold(0.0, f64::max);
+    for p in &mut pen {
+        *p = weight * if p.is_finite() { *p } else { worst };
+    }
+    Some(pen)
+}
+
 /// Phase 4 for MACE: windows that passed without contact are missed. Both robots of a pair
 /// apply the same rule to the same values; events are counted once per pair.
 fn close_windows(v: &mut TrialView<'_, '_>, log: &mut WindowLog) {
@@ -461,6 +590,7 @@ fn close_windows(v: &mut TrialView<'_, '_>, log: &mut WindowLog) {
             w.t_c = t + cfg.windows.interval_steps;
             w.pursued = false;
             w.reached = false;
+            w.dropped = false;
             let missed = w.missed;
             if missed >= cfg.windows.missed_limit + pair_index(i, j, n) as u32 + FORCED_ATTEMPTS {
                 w.corridor.clear();
@@ -530,6 +660,7 @@ fn before_plan(v: &mut TrialView<'_, '_>, i: usize) {
             let w = &r.windows[j];
             j != i
                 && !w.pursued
+                && !w.dropped
                 && (opens_now(w.t_c, t, cfg) || is_forced(r, j, cfg))
                 && is_open(r, j, t, speed, cfg)
         });
@@ -548,7 +679,7 @@ fn start_waiting(r: &mut Robot, j: usize, cfg: &SimConfig) {
 
 /// Phase 5 for MACE: a comm-aware target when a window is within `δ` and a route fits,
 /// otherwise default exploration.
-fn plan(v: &mut TrialView<'_, '_>, log: &mut WindowLog, i: usize) -> Option<Route> {
+fn plan(v: &mut TrialView<'_, '_>, log: &mut WindowLog, i: usize, var: &Variants) -> Option<Route> {
     let t = v.t;
     let cfg = v.p.cfg;
     let speed = v.p.speed_cells;
@@ -558,7 +689,7 @@ fn plan(v: &mut TrialView<'_, '_>, log: &mut WindowLog, i: usize) -> Option<Rout
     // two robots of the lowest forced pair go for each other); then the other open windows,
     // the teammate out of contact longest first.
     let mut open: Vec<(bool, usize, u64, usize)> = (0..n)
-        .filter(|&j| j != i && is_open(r, j, t, speed, cfg))
+        .filter(|&j| j != i && !r.windows[j].dropped && is_open(r, j, t, speed, cfg))
         .map(|j| {
             let forced = is_forced(r, j, cfg);
             (!forced, if forced { pair_index(i, j, n) } else { 0 }, r.windows[j].last_contact, j)
@@ -573,13 +704,16 @@ fn plan(v: &mut TrialView<'_, '_>, log: &mut WindowLog, i: usize) -> Option<Rout
     }
     open.sort_unstable();
     let has_frontiers = explore::prepare(&mut v.robots[i], v.p, v.ws, t);
+    // The detour needs exact distances to the corridor and to every frontier, also beyond
+    // a planning radius (`exploration.plan_radius_m`): the full field, which is the one
+    // `prepare` left unless a radius limited it.
+    explore::compute_robot_field(&v.robots[i], v.ws);
     if !has_frontiers {
-        explore::compute_robot_field(&v.robots[i], v.ws);
         v.ws.frontiers.clear();
     }
     measure_corridors(&mut v.robots[i], v.ws, t);
     for (k, &(_, _, _, j)) in open.iter().enumerate() {
-        if let Some(route) = detour(v, i, j) {
+        if let Some(route) = detour(v, i, j, var) {
             log.window(i, j).pursue(i);
             for &(_, _, _, later) in &open[k + 1..] {
                 log.window(i, later).reasons(i).other_window = true;
@@ -621,7 +755,7 @@ fn measure_corridors(r: &mut Robot, ws: &Workspace, t: u64) {
 
 /// The detour decision for teammate `j` (after `explore::prepare`): `Some(target)` with its
 /// path in `ws.path`, or `None` to try another teammate / explore normally.
-fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize) -> Option<Route> {
+fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Option<Route> {
     let t = v.t;
     let p = &v.p;
     let cfg = p.cfg;
@@ -631,14 +765,26 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize) -> Option<Route> {
     let free = |k: usize| belief.at(k) == Belief::Free;
     let forced = is_forced(r, j, cfg);
     let w = &r.windows[j];
+    let budget = (w.t_c as f64 - t as f64) * p.speed_cells;
+    let slack = cfg.windows.slack_steps as f64 * p.speed_cells;
+    // Variant: an unforced window is pursued only if the partner, from where its last known
+    // plan sends it, could also reach the corridor in time (a straight-line lower bound, so
+    // only a partner that surely cannot make it is ruled out).
+    if var.partner_aware && !forced {
+        let partner = r.plans.get(j).and_then(|p| p.frontier.or(p.region));
+        if let Some(at) = partner {
+            let d = w.corridor.iter().map(|&c| at.octile_cells(c)).fold(f64::INFINITY, f64::min);
+            if d > budget + slack {
+                return None;
+            }
+        }
+    }
     if w.corridor.contains(&r.pos) {
         ws.path.clear();
         ws.path.push(r.pos);
         r.windows[j].pursued = true;
         return Some(Route::new(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } }));
     }
-    let budget = (w.t_c as f64 - t as f64) * p.speed_cells;
-    let slack = cfg.windows.slack_steps as f64 * p.speed_cells;
     // Sinks: the corridor cells nearest to the robot.
     let mut sinks: Vec<(f64, Cell)> = w
         .corridor
@@ -650,6 +796,14 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize) -> Option<Route> {
         return None;
     }
     sinks.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // Variant: a mandatory trip longer than the cap is dropped; the window passes as missed.
+    if let Some(fraction) = var.cap_fraction
+        && forced
+        && sinks[0].0 / p.speed_cells > fraction * cfg.windows.interval_steps as f64
+    {
+        r.windows[j].dropped = true;
+        return None;
+    }
     sinks.truncate(cfg.vop.max_sinks.min(ws.sink_fields.len()));
     r.stats.vop_solves += 1;
 
@@ -791,6 +945,18 @@ mod tests {
     ";
 
     fn scenario(truth: &TruthGrid, corridor: Vec<Cell>, budget_steps: u64) -> Option<Target> {
+        scenario_with(truth, corridor, budget_steps, &Variants::PAPER, |_| ()).0
+    }
+
+    /// [`scenario`] with the variant mechanisms `var`, after `setup` changed robot 0; also
+    /// returns robot 0's window with robot 1 after planning.
+    fn scenario_with(
+        truth: &TruthGrid,
+        corridor: Vec<Cell>,
+        budget_steps: u64,
+        var: &Variants,
+        setup: impl FnOnce(&mut Robot),
+    ) -> (Option<Target>, crate::robot::PairWindow) {
         let cfg = SimConfig {
             team_size: 2,
             lidar_range_m: 3.0,
@@ -821,9 +987,151 @@ mod tests {
         r.windows[1].t_c = v.t + budget_steps;
         r.windows[1].corridor = corridor;
         r.clear_target();
+        setup(r);
         let mut log = WindowLog::new(&cfg, truth.geometry());
-        plan(&mut v, &mut log, 0).map(|route| route.target())
+        let target = plan(&mut v, &mut log, 0, var).map(|route| route.target());
+        (target, v.robots[0].windows[1].clone())
     }
+
+    fn partner_at(r: &mut Robot, at: Cell) {
+        r.plans.set(1, mace_core::plans::Plan { stamp: 0, region: Some(at), frontier: Some(at) });
+    }
+
+    #[test]
+    fn partner_aware_pursuit_refuses_when_the_partner_cannot_make_it() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        let corridor = vec![Cell::new(48, 2), Cell::new(49, 2)];
+        let partner = Variants { partner_aware: true, ..Variants::PAPER };
+        // The partner's plan is 150 cells from the corridor: more than the 50-step budget
+        // plus 5 of slack even in a straight line.
+        let far = |r: &mut Robot| partner_at(r, Cell::new(200, 2));
+        let (paper, _) = scenario_with(&truth, corridor.clone(), 50, &Variants::PAPER, far);
+        assert_eq!(paper.unwrap().kind, TargetKind::Detour { teammate: 1 }, "the paper goes");
+        let (t, w) = scenario_with(&truth, corridor.clone(), 50, &partner, far);
+        assert_eq!(t.unwrap().kind, TargetKind::Frontier, "partner-aware explores on: {t:?}");
+        assert!(!w.pursued);
+        // A partner 12 cells away can make it: the detour is taken.
+        let near = |r: &mut Robot| partner_at(r, Cell::new(60, 2));
+        let (t, w) = scenario_with(&truth, corridor, 50, &partner, near);
+        assert_eq!(t.unwrap().kind, TargetKind::Detour { teammate: 1 }, "{t:?}");
+        assert!(w.pursued);
+    }
+
+    #[test]
+    fn the_cap_drops_a_long_mandatory_trip() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        // Forced (missed = missed_limit), corridor 68 cells away, Δc = 100: the paper goes
+        // whatever the cost; a cap of 0.5 Δc = 50 steps drops it, a cap of 0.9 does not.
+        let corridor = vec![Cell::new(78, 2), Cell::new(77, 3)];
+        let forced = |r: &mut Robot| r.windows[1].missed = WindowConfig::default().missed_limit;
+        let (paper, w) = scenario_with(&truth, corridor.clone(), 50, &Variants::PAPER, forced);
+        assert_eq!(paper.unwrap().kind, TargetKind::CommPoint { teammate: 1 });
+        assert!(w.pursued && !w.dropped);
+        let cap = |f| Variants { cap_fraction: Some(f), ..Variants::PAPER };
+        let (t, w) = scenario_with(&truth, corridor.clone(), 50, &cap(0.5), forced);
+        assert_eq!(t.unwrap().kind, TargetKind::Frontier, "dropped: {t:?}");
+        assert!(w.dropped && !w.pursued, "{w:?}");
+        let (t, w) = scenario_with(&truth, corridor, 50, &cap(0.9), forced);
+        assert_eq!(t.unwrap().kind, TargetKind::CommPoint { teammate: 1 }, "under the cap");
+        assert!(!w.dropped);
+    }
+
+    #[test]
+    fn a_dropped_trip_is_missed_and_no_longer_interrupts() {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        let cfg = SimConfig {
+            team_size: 2,
+            lidar_range_m: 3.0,
+            windows: WindowConfig { interval_steps: 100, lookahead_steps: 60, ..WindowConfig::default() },
+            ..SimConfig::default()
+        };
+        let mut trial = Trial::new("room", &truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
+        let (_, mut v) = trial.split();
+        v.t = 10;
+        for k in 0..2 {
+            let w = &mut v.robots[k].windows[1 - k];
+            w.t_c = 40;
+            w.missed = cfg.windows.missed_limit;
+            w.corridor = vec![Cell::new(78, 2)];
+            w.dist_cells = 68.0;
+            w.dist_step = 10;
+        }
+        v.robots[0].windows[1].dropped = true;
+        v.robots[0].set_target(
+            Target { cell: Cell::new(12, 2), kind: TargetKind::Frontier },
+            &[Cell::new(10, 2), Cell::new(11, 2), Cell::new(12, 2)],
+        );
+        assert!(is_open(&v.robots[0], 1, v.t, v.p.speed_cells, &cfg), "forced and due to leave");
+        before_plan(&mut v, 0);
+        assert!(v.robots[0].target.is_some(), "a dropped trip does not interrupt");
+        // It passes as missed at the end of its grace, and the next window is not dropped.
+        let mut log = WindowLog::new(&cfg, truth.geometry());
+        v.t = 40 + cfg.windows.forced_wait_steps + 1;
+        assert!(!v.links.connected(0, 1), "a new trial has no links yet");
+        close_windows(&mut v, &mut log);
+        let w = &v.robots[0].windows[1];
+        assert_eq!(w.missed, cfg.windows.missed_limit + 1, "missed");
+        assert!(!w.dropped, "the next window starts afresh");
+        assert_eq!(v.robots[1].windows[0].missed, w.missed);
+    }
+
+    /// Robot 0 knowing the whole room, regions and plans set, the corridor of pair (0, 1)
+    /// after an encounter computed with `var`.
+    fn corridor_after_encounter(var: &Variants, frontiers: &[Cell]) -> Vec<Cell> {
+        let truth = ascii::parse(ROOM).unwrap().truth;
+        let cfg = SimConfig { team_size: 2, lidar_range_m: 3.0, ..SimConfig::default() };
+        let mut trial = Trial::new("room", &truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
+        let (_, mut v) = trial.split();
+        let geom = *truth.geometry();
+        let r = &mut v.robots[0];
+        for i in 0..geom.len() {
+            r.belief.set(i, truth.at(i).into());
+        }
+        // Robot 0 claims a region at x = 20, robot 1 one at x = 70; a heavy unclaimed region
+        // at x = 35 goes to robot 0's cluster and pulls its centroid there.
+        let region = |x, weight| mace_core::regions::Region {
+            point: Cell::new(x, 2),
+            weight,
+            gain: 1.0,
+            members: 1,
+        };
+        v.ws.regions = vec![region(20, 1), region(70, 1), region(35, 50)];
+        for (k, x) in [(0, 20), (1, 70)] {
+            let plan = mace_core::plans::Plan { stamp: 1, region: Some(Cell::new(x, 2)), frontier: None };
+            v.robots[0].plans.set(k, plan);
+        }
+        v.ws.frontiers = frontiers
+            .iter()
+            .map(|&c| mace_core::frontier::Frontier { rep: c, size: 4, centroid: [f64::from(c.x), f64::from(c.y)] })
+            .collect();
+        update_corridors(&mut v, &[0, 1], var);
+        let c = v.robots[0].windows[1].clone().corridor;
+        assert_eq!(c, v.robots[1].windows[0].corridor, "both robots hold it");
+        assert!(!c.is_empty());
+        c
+    }
+
+    #[test]
+    fn region_anchors_put_the_corridor_where_the_robots_go() {
+        let near = |c: &[Cell], x: i32| c.iter().any(|p| (p.x - x).abs() <= 3);
+        let paper = corridor_after_encounter(&Variants::PAPER, &[]);
+        assert!(!near(&paper, 20), "the centroid is pulled to x ≈ 35: {paper:?}");
+        let anchored = Variants { anchor: CorridorAnchor::Region, ..Variants::PAPER };
+        let c = corridor_after_encounter(&anchored, &[]);
+        assert!(near(&c, 20) && near(&c, 70), "at the claimed regions: {c:?}");
+    }
+
+    #[test]
+    fn frontier_preference_puts_the_corridor_next_to_a_frontier() {
+        let anchored = Variants { anchor: CorridorAnchor::Region, ..Variants::PAPER };
+        let frontier = [Cell::new(60, 2)];
+        let plain = corridor_after_encounter(&anchored, &frontier);
+        assert!(plain.iter().any(|p| p.x < 40), "spans the two regions: {plain:?}");
+        let preferring = Variants { frontier_weight: Some(2.0), ..anchored };
+        let c = corridor_after_encounter(&preferring, &frontier);
+        assert!(c.iter().all(|p| (p.x - 60).abs() <= 12), "by the frontier: {c:?}");
+    }
+
 
     #[test]
     fn a_cheap_detour_is_taken() {

@@ -19,4 +19,9 @@ registry! {
     mace,          // Strategy::Mace
     rendezvous,    // Strategy::Rendezvous
     opportunistic, // Strategy::Opportunistic
+    mace_anchor,   // MACE variants (issue 12), then their combination
+    mace_partner,
+    mace_frontier,
+    mace_cap,
+    mace_adaptive,
 }

@@ -38,6 +38,19 @@ pub const TUNING_SEEDS: std::ops::Range<u64> = 100..120;
 /// The paper's seed count; its figures are compared with seeds 0–19 of the same run.
 pub const PAPER_SEEDS: u64 = 20;
 
+/// The strategies `--ablation` adds, in report order: each MACE variant alone, then their
+/// chosen combination (`docs/strategies.md`).
+pub const ABLATION: [&str; 5] =
+    ["mace-anchor", "mace-partner", "mace-frontier", "mace-cap", "mace-adaptive"];
+
+/// The ablation's run directory inside `--out`.
+pub const ABLATION_DIR: &str = "ablation";
+
+/// [`ABLATION`] as strategies.
+pub fn ablation_strategies() -> Vec<Strategy> {
+    ABLATION.iter().map(|n| Strategy::by_name(n).expect("a built-in strategy")).collect()
+}
+
 /// Where the figures go inside `--docs`.
 const FIGURES_DIR: &str = "results";
 
@@ -52,20 +65,28 @@ pub struct Args {
     pub docs: PathBuf,
     /// Seeds per map and strategy (seeds 0–99 by default; the configs were tuned on the
     /// disjoint seeds 100–119).
-    #[arg(long, default_value_t = DEFAULT_SEEDS)]
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_SEEDS,
+          value_parser = super::whole_number, allow_negative_numbers = true)]
     pub seeds: u64,
     /// First seed.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, value_name = "S", default_value_t = 0,
+          value_parser = super::whole_number, allow_negative_numbers = true)]
     pub seed_base: u64,
     /// Worker threads [default: all cores].
-    #[arg(long)]
+    #[arg(long, value_name = "N", value_parser = super::whole_usize, allow_negative_numbers = true)]
     pub threads: Option<usize>,
     /// Finish an interrupted experiment in --out.
     #[arg(long)]
     pub resume: bool,
-    /// Only rebuild the report from a finished --out directory.
+    /// Only rebuild the report from a finished --out directory (with its ablation, when
+    /// --out holds one).
     #[arg(long)]
     pub report_only: bool,
+    /// Also run the MACE variants (mace-anchor, mace-partner, mace-frontier, mace-cap,
+    /// mace-adaptive) on the same maps and seeds into --out/ablation, and add an "Ablation"
+    /// section to results.md comparing each with MACE, Opportunistic and Rendezvous.
+    #[arg(long)]
+    pub ablation: bool,
 }
 
 /// Runs the experiment and writes the report.
@@ -85,6 +106,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
             strategy: None,
             config: None,
             set: Vec::new(),
+            cell_size: None,
             out: Some(args.out.clone()),
             threads: args.threads,
             seed_base: (!args.resume).then_some(args.seed_base),
@@ -95,6 +117,26 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         run::run(&run_args, out)?;
     }
     let manifest = Manifest::read(&args.out)?;
+    let ablation_dir = args.out.join(ABLATION_DIR);
+    if args.ablation && !args.report_only {
+        // A fresh ablation takes the main run's seeds; an interrupted one resumes.
+        let resume = ablation_dir.join(run::manifest::MANIFEST_FILE).exists() && args.resume;
+        let run_args = run::Args {
+            map: if resume { Vec::new() } else { MAPS.iter().map(|m| m.to_string()).collect() },
+            seeds: (!resume).then_some(manifest.seeds),
+            strategy: (!resume).then(|| ABLATION.join(",")),
+            config: None,
+            set: Vec::new(),
+            cell_size: None,
+            out: Some(ablation_dir.clone()),
+            threads: args.threads,
+            seed_base: (!resume).then_some(manifest.seed_base),
+            log: (!resume).then_some(LogDetail::None),
+            shard: None,
+            resume,
+        };
+        run::run(&run_args, out)?;
+    }
     let names: Vec<String> = manifest.maps.iter().map(|m| m.name.clone()).collect();
     if names != MAPS || manifest.strategies != Strategy::ALL || manifest.shard.is_some() {
         return Err(bad_input(format!(
@@ -125,6 +167,17 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
     let stats20 = (manifest.seeds > PAPER_SEEDS)
         .then(|| report::finish_stats(&names, &manifest.strategies, &paper_seeds));
     let windows = report::read_window_data(&args.out)?;
+    let ablation = if ablation_dir.join(run::manifest::MANIFEST_FILE).exists() {
+        Some(read_ablation(&ablation_dir, &manifest, &records)?)
+    } else if args.ablation {
+        return Err(bad_input(format!(
+            "{}: no ablation run; run it with `mace experiment --ablation --resume --out {}`",
+            ablation_dir.display(),
+            args.out.display()
+        )));
+    } else {
+        None
+    };
 
     let fig_dir = args.docs.join(FIGURES_DIR);
     std::fs::create_dir_all(&fig_dir)
@@ -146,11 +199,58 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         records: &records,
         conn: &analyses,
         windows: windows.as_ref(),
+        ablation: ablation.as_ref(),
     });
     let path = args.docs.join("results.md");
     std::fs::write(&path, text).bad_input(|| format!("{}: cannot write", path.display()))?;
     writeln!(out, "wrote {} and its figures in {}", path.display(), fig_dir.display())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// A finished ablation run, checked against the main run: the same maps and seeds, the
+/// [`ABLATION`] strategies. Its statistics are computed over both runs' trials, so every
+/// variant is paired with the paper's three on the same seeds.
+fn read_ablation(
+    dir: &Path,
+    main: &Manifest,
+    main_records: &[&TrialRecord],
+) -> anyhow::Result<results_md::Ablation> {
+    let manifest = Manifest::read(dir)?;
+    let names: Vec<&str> = manifest.maps.iter().map(|m| m.name.as_str()).collect();
+    if names != MAPS
+        || manifest.strategies != ablation_strategies()
+        || manifest.shard.is_some()
+        || (manifest.seed_base, manifest.seeds) != (main.seed_base, main.seeds)
+    {
+        return Err(bad_input(format!(
+            "{}: not this experiment's ablation (it must hold {} on {}, seeds {}..{}, unsharded)",
+            dir.display(),
+            ABLATION.join(", "),
+            MAPS.join(", "),
+            main.seed_base,
+            main.seed_base + main.seeds
+        )));
+    }
+    let keys = manifest.trial_keys(true);
+    let done = resume::read_done(&keys, dir)?;
+    if done.len() != keys.len() {
+        return Err(bad_input(format!(
+            "{}: {} of {} trials done; finish it with `mace experiment --ablation --resume --out {}`",
+            dir.display(),
+            done.len(),
+            keys.len(),
+            dir.parent().unwrap_or(dir).display()
+        )));
+    }
+    let mut records: Vec<TrialRecord> = main_records.iter().map(|r| (*r).clone()).collect();
+    records.extend(keys.iter().filter_map(|k| done.get(k)).cloned());
+    let mut strategies = main.strategies.clone();
+    strategies.extend(manifest.strategies.iter().copied());
+    let refs: Vec<&TrialRecord> = records.iter().collect();
+    let maps: Vec<String> = MAPS.iter().map(|m| m.to_string()).collect();
+    let stats = report::finish_stats(&maps, &strategies, &refs);
+    let windows = report::read_window_data(dir)?;
+    Ok(results_md::Ablation { strategies, stats, records, windows })
 }
 
 /// The connectivity metrics of one map.
