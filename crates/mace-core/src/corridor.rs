@@ -166,35 +166,20 @@ pub fn solve_comm_points(
     scratch: &mut CorridorScratch,
     memo: &mut CommNeighbourMemo,
 ) -> Option<CommPoints> {
-    solve_penalised(graph, model, blocked, c_i, c_j, None, scratch, memo)
+    solve_comm_points_penalised(graph, model, blocked, c_i, c_j, None, scratch, memo)
 }
 
 /// [`solve_comm_points`] with a cost added to every end point: the pair minimising
 /// `max(d_i(v_i) + penalty[v_i], d_j(v_j) + penalty[v_j])`, exactly (the penalties are
-/// non-negative, so the wavefront runs on the penalised distances unchanged). With every
-/// penalty 0 it is [`solve_comm_points`]. `cost_cells` is the penalised cost. MACE's
-/// productive-meeting-point variant penalises end points far from a frontier.
+/// non-negative, so the wavefront runs on the penalised distances unchanged). Without a
+/// penalty, or with every penalty 0, it is [`solve_comm_points`]. `cost_cells` is the
+/// penalised cost. MACE's productive-meeting-point variant penalises end points far from a
+/// frontier.
 ///
 /// # Panics
 /// When `penalty` does not hold one value per vertex, or holds a negative or NaN value.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_comm_points_penalised(
-    graph: &PlanningGraph,
-    model: &CommModel,
-    blocked: &impl Fn(Cell) -> bool,
-    c_i: u32,
-    c_j: u32,
-    penalty: &[f64],
-    scratch: &mut CorridorScratch,
-    memo: &mut CommNeighbourMemo,
-) -> Option<CommPoints> {
-    assert_eq!(penalty.len(), graph.vertex_count(), "one penalty per vertex");
-    assert!(penalty.iter().all(|&p| p >= 0.0), "penalties must be non-negative");
-    solve_penalised(graph, model, blocked, c_i, c_j, Some(penalty), scratch, memo)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn solve_penalised(
     graph: &PlanningGraph,
     model: &CommModel,
     blocked: &impl Fn(Cell) -> bool,
@@ -208,6 +193,8 @@ fn solve_penalised(
     graph.move_distances(c_i, dist_i, gs);
     graph.move_distances(c_j, dist_j, gs);
     if let Some(p) = penalty {
+        assert_eq!(p.len(), graph.vertex_count(), "one penalty per vertex");
+        assert!(p.iter().all(|&p| p >= 0.0), "penalties must be non-negative");
         for (d, &p) in dist_i.iter_mut().zip(p).chain(dist_j.iter_mut().zip(p)) {
             *d += p;
         }
@@ -378,7 +365,7 @@ mod tests {
             &blocked,
             ci,
             cj,
-            &zero,
+            Some(&zero),
             &mut scratch,
             &mut memo,
         );
@@ -392,7 +379,7 @@ mod tests {
             &blocked,
             ci,
             cj,
-            &pen,
+            Some(&pen),
             &mut scratch,
             &mut memo,
         )
@@ -461,7 +448,7 @@ mod tests {
                 }
             }
             let fresh = &mut CommNeighbourMemo::for_graph(&g);
-            prop_assert_eq!(solve_comm_points_penalised(&g, &model, &blocked, ci, cj, &pen, &mut scratch, fresh), want_pen);
+            prop_assert_eq!(solve_comm_points_penalised(&g, &model, &blocked, ci, cj, Some(&pen), &mut scratch, fresh), want_pen);
             if let Some(p) = got {
                 let cells = corridor_cells(g.cell(p.v_i), g.cell(p.v_j), &model, 1.0, &blocked, 12);
                 prop_assert!(cells.contains(&g.cell(p.v_i)) && cells.contains(&g.cell(p.v_j)));

@@ -377,6 +377,17 @@ impl TruthGrid {
     pub fn free_count(&self) -> usize {
         self.cells.iter().filter(|&&c| c == Truth::Free).count()
     }
+
+    /// The free areas by the movement rule (8-connected, no corner cutting): a label per
+    /// cell (`u32::MAX` for occupied cells), numbered in row-major order of each area's
+    /// first cell, and the number of areas ([`free_component_labels`]).
+    ///
+    /// # Complexity
+    /// `O(cells)`.
+    pub fn free_components(&self) -> (Vec<u32>, usize) {
+        let free: Vec<bool> = self.cells.iter().map(|&c| c == Truth::Free).collect();
+        free_component_labels(&self.geom, &free)
+    }
 }
 
 impl BeliefGrid {
@@ -398,6 +409,42 @@ pub const NEIGHBORS_8: [(i32, i32); 8] =
 
 /// The four orthogonal neighbour offsets.
 pub const NEIGHBORS_4: [(i32, i32); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
+
+/// The free areas of a map given as one `free` flag per cell, by the movement rule
+/// (8-connected, no corner cutting): a label per cell (`u32::MAX` for blocked cells), numbered
+/// in row-major order of each area's first cell, and the number of areas. A plain flood fill,
+/// independent of the planning-graph code, so the graph tests can check `G_move` against it.
+///
+/// # Complexity
+/// `O(cells)`.
+pub fn free_component_labels(geom: &GridGeometry, free: &[bool]) -> (Vec<u32>, usize) {
+    let (w, h) = (geom.width() as i64, geom.height() as i64);
+    let at = |x: i64, y: i64| x >= 0 && y >= 0 && x < w && y < h && free[(y * w + x) as usize];
+    let mut label = vec![u32::MAX; free.len()];
+    let mut stack = Vec::new();
+    let mut count = 0u32;
+    for start in 0..free.len() {
+        if !free[start] || label[start] != u32::MAX {
+            continue;
+        }
+        label[start] = count;
+        stack.push(start);
+        while let Some(u) = stack.pop() {
+            let (x, y) = ((u as i64) % w, (u as i64) / w);
+            for (dx, dy) in NEIGHBORS_8 {
+                let (nx, ny) = (x + i64::from(dx), y + i64::from(dy));
+                let ok = at(nx, ny) && (dx == 0 || dy == 0 || (at(nx, y) && at(x, ny)));
+                let v = (ny * w + nx) as usize;
+                if ok && label[v] == u32::MAX {
+                    label[v] = count;
+                    stack.push(v);
+                }
+            }
+        }
+        count += 1;
+    }
+    (label, count as usize)
+}
 
 #[cfg(test)]
 mod tests {

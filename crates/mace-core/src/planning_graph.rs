@@ -808,7 +808,7 @@ mod tests {
         what: &str,
     ) -> PlanningGraph {
         let g = PlanningGraph::build(geom, |i| free[i], spacing);
-        let (cell_comp, free_count) = crate::resample::free_component_labels(geom, free);
+        let (cell_comp, free_count) = crate::grid::free_component_labels(geom, free);
         let labels = g.component_labels();
         // Free component of each graph component, and graph component of each free one.
         let mut free_of = std::collections::BTreeMap::new();

@@ -5,13 +5,13 @@
 //! A coarse cell covers the square of the world it spans; it is blocked when any fine cell
 //! overlapping that square is blocked, or when the square reaches past the map's edge. So a
 //! coarse free cell is free everywhere, robots never pass through a wall, but a passage
-//! narrower than about two coarse cells can close. [`free_components`] counts the free
-//! areas, so a caller can warn when resampling split or removed some.
+//! narrower than about two coarse cells can close. [`TruthGrid::free_components`] counts the
+//! free areas, so a caller can warn when resampling split or removed some.
 //!
 //! The coarse grid keeps the world frame: the same origin (the lower-left corner), and as
 //! many rows and columns as cover the fine map.
 
-use crate::grid::{GridError, GridGeometry, NEIGHBORS_8, Truth, TruthGrid};
+use crate::grid::{GridError, GridGeometry, Truth, TruthGrid};
 
 /// `truth` resampled to cells of `cell_size_m` metres.
 ///
@@ -71,51 +71,6 @@ pub fn coarsen(truth: &TruthGrid, cell_size_m: f64) -> Result<TruthGrid, GridErr
         }
     }
     TruthGrid::from_cells(geom, cells)
-}
-
-/// The number of free areas of `truth` by the movement rule (8-connected, no corner cutting).
-///
-/// # Complexity
-/// `O(cells)`.
-pub fn free_components(truth: &TruthGrid) -> usize {
-    let free: Vec<bool> = truth.cells().iter().map(|&c| c == Truth::Free).collect();
-    free_component_labels(truth.geometry(), &free).1
-}
-
-/// The free areas of a map given as one `free` flag per cell, by the movement rule
-/// (8-connected, no corner cutting): a label per cell (`u32::MAX` for blocked cells), numbered
-/// in row-major order of each area's first cell, and the number of areas. A plain flood fill,
-/// independent of the planning-graph code, so the graph tests can check `G_move` against it.
-///
-/// # Complexity
-/// `O(cells)`.
-pub fn free_component_labels(geom: &GridGeometry, free: &[bool]) -> (Vec<u32>, usize) {
-    let (w, h) = (geom.width() as i64, geom.height() as i64);
-    let at = |x: i64, y: i64| x >= 0 && y >= 0 && x < w && y < h && free[(y * w + x) as usize];
-    let mut label = vec![u32::MAX; free.len()];
-    let mut stack = Vec::new();
-    let mut count = 0u32;
-    for start in 0..free.len() {
-        if !free[start] || label[start] != u32::MAX {
-            continue;
-        }
-        label[start] = count;
-        stack.push(start);
-        while let Some(u) = stack.pop() {
-            let (x, y) = ((u as i64) % w, (u as i64) / w);
-            for (dx, dy) in NEIGHBORS_8 {
-                let (nx, ny) = (x + i64::from(dx), y + i64::from(dy));
-                let ok = at(nx, ny) && (dx == 0 || dy == 0 || (at(nx, y) && at(x, ny)));
-                let v = (ny * w + nx) as usize;
-                if ok && label[v] == u32::MAX {
-                    label[v] = count;
-                    stack.push(v);
-                }
-            }
-        }
-        count += 1;
-    }
-    (label, count as usize)
 }
 
 #[cfg(test)]
@@ -180,18 +135,18 @@ mod tests {
             ],
             0.5,
         );
-        assert_eq!(free_components(&fine), 1);
+        assert_eq!(fine.free_components().1, 1);
         let coarse = coarsen(&fine, 1.0).unwrap();
         assert_eq!(rows(&coarse), ["....", "####", "...."]);
-        assert_eq!(free_components(&coarse), 2);
+        assert_eq!(coarse.free_components().1, 2);
     }
 
     #[test]
     fn components_follow_the_movement_rule() {
         // Diagonal neighbours with both corners blocked are not connected.
         let t = ascii::parse(".#\n#.\n").unwrap().truth;
-        assert_eq!(free_components(&t), 2);
+        assert_eq!(t.free_components().1, 2);
         let t = ascii::parse("..\n#.\n").unwrap().truth;
-        assert_eq!(free_components(&t), 1);
+        assert_eq!(t.free_components().1, 1);
     }
 }

@@ -105,12 +105,6 @@ fn ros_maps_load_with_their_geometry() {
     }
 }
 
-/// Free-space components of the truth by the movement rule: a label per cell and the count.
-fn free_components(truth: &mace_core::TruthGrid) -> (Vec<u32>, usize) {
-    let free: Vec<bool> = truth.cells().iter().map(|&c| c == Truth::Free).collect();
-    mace_core::resample::free_component_labels(truth.geometry(), &free)
-}
-
 /// Every public map, MovingAI and ROS: `G_move` on the truth has exactly one component per
 /// free-space component at the default 5 m spacing and at a fine one, whatever the lattice
 /// alone did (issue 14: a 5 m lattice does not pass the 1-cell doors of room-64-64-8).
@@ -138,7 +132,7 @@ fn planning_graphs_keep_every_public_map_connected() {
     assert!(truths.len() >= 7, "only {} maps", truths.len());
     let mut bridged = Vec::new();
     for (name, truth) in &truths {
-        let (cell_comp, free_count) = free_components(truth);
+        let (cell_comp, free_count) = truth.free_components();
         let res = truth.geometry().resolution_m();
         let default = (5.0 / res).round() as u32;
         for spacing in [default, 3] {

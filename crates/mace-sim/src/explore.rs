@@ -12,8 +12,9 @@ use crate::params::Params;
 use crate::robot::{Robot, Target, TargetKind};
 use crate::workspace::{FieldKey, Workspace};
 use mace_core::auction::auction_regions;
+use mace_core::distance_field::DistanceField;
 use mace_core::frontier::{FrontierParams, extract_frontiers};
-use mace_core::grid::Belief;
+use mace_core::grid::{Belief, Cell};
 use mace_core::plans::Plan;
 use mace_core::regions::merge_frontier_regions;
 use mace_core::utility::{argmax, frontier_utilities, spread};
@@ -92,6 +93,12 @@ pub(crate) fn compute_robot_field_within(
     ws.robot_field_key = Some(key);
 }
 
+/// The field's distance to `c`, or infinite beyond the planning radius `cut` (cells).
+fn within(field: &DistanceField, cut: Option<f64>, c: Cell) -> f64 {
+    let d = field.cells_at(c);
+    if cut.is_some_and(|l| d > l) { f64::INFINITY } else { d }
+}
+
 /// Everything a target decision needs, into `ws`: frontiers, gains, the robot's field, the
 /// individual region update when due, and `U_front` (`ws.u`) and its distance-free part
 /// (`ws.u_no_d`). Returns `false` when the robot has no frontier at all.
@@ -104,12 +111,9 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
     // counts as unreachable, unless nothing is reachable within it: then the full field.
     let mut cut = p.plan_radius_cells;
     compute_robot_field_within(robot, ws, cut);
-    let within = |ws: &Workspace, cut: Option<f64>, c| {
-        let d = ws.robot_field.cells_at(c);
-        if cut.is_some_and(|l| d > l) { f64::INFINITY } else { d }
+    let any_reachable = |ws: &Workspace, cut| {
+        ws.frontiers.iter().any(|f| within(&ws.robot_field, cut, f.rep).is_finite())
     };
-    let any_reachable =
-        |ws: &Workspace, cut| ws.frontiers.iter().any(|f| within(ws, cut, f.rep).is_finite());
     if cut.is_some() && !any_reachable(ws, cut) {
         compute_robot_field(robot, ws);
         cut = None;
@@ -143,10 +147,7 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
             &mut ws.region_of,
         );
         ws.d.clear();
-        for k in 0..ws.regions.len() {
-            let d = within(ws, cut, ws.regions[k].point);
-            ws.d.push(d);
-        }
+        ws.d.extend(ws.regions.iter().map(|r| within(&ws.robot_field, cut, r.point)));
         robot.plans.claimed_regions(robot.id, &mut ws.claimed);
         let won =
             auction_regions(&ws.regions, &[&ws.d], &ws.claimed, &p.cfg.exploration.region_weights);
@@ -162,16 +163,14 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
     };
 
     // Region alignment needs the distance from the region point to every frontier.
-    let d_robot_to_region = region.map(|q| within(ws, cut, q));
+    let d_robot_to_region = region.map(|q| within(&ws.robot_field, cut, q));
     ws.d.clear();
     ws.r.clear();
     ws.s.clear();
     robot.plans.claimed_frontiers(robot.id, &mut ws.claimed);
-    for k in 0..ws.frontiers.len() {
-        let rep = ws.frontiers[k].rep;
-        let d = within(ws, cut, rep);
-        ws.d.push(d);
-        ws.s.push(spread(rep, &ws.claimed));
+    for f in &ws.frontiers {
+        ws.d.push(within(&ws.robot_field, cut, f.rep));
+        ws.s.push(spread(f.rep, &ws.claimed));
     }
     match (region, d_robot_to_region) {
         (Some(q), Some(dq)) if dq.is_finite() => {

@@ -7,7 +7,7 @@
 //! learned instead of a scan of the map every step.
 
 use crate::windows::WindowRecord;
-use mace_core::grid::{Cell, GridGeometry, NEIGHBORS_8, TruthGrid};
+use mace_core::grid::{Cell, TruthGrid};
 
 /// The explorable cells of a trial and how many robots know each one free.
 #[derive(Debug, Clone)]
@@ -21,51 +21,19 @@ pub struct Coverage {
     per_robot: Vec<usize>,
 }
 
-/// Flood fill over free cells from `start` (8-connected, no corner cutting), calling
-/// `claim(idx)` for each cell reached; `claim` returns false for cells already taken.
-fn flood(
-    truth: &TruthGrid,
-    start: usize,
-    stack: &mut Vec<usize>,
-    mut claim: impl FnMut(usize) -> bool,
-) {
-    let geom = truth.geometry();
-    stack.clear();
-    if claim(start) {
-        stack.push(start);
-    }
-    while let Some(i) = stack.pop() {
-        let c = geom.cell(i);
-        for (k, &(dx, dy)) in NEIGHBORS_8.iter().enumerate() {
-            let n = Cell::new(c.x + dx, c.y + dy);
-            if !truth.is_free(n) {
-                continue;
-            }
-            if k >= 4
-                && !(truth.is_free(Cell::new(c.x + dx, c.y))
-                    && truth.is_free(Cell::new(c.x, c.y + dy)))
-            {
-                continue;
-            }
-            let ni = geom.idx(n);
-            if claim(ni) {
-                stack.push(ni);
-            }
-        }
-    }
-}
-
 /// Free cells connected to `start` (8-connected, no corner cutting), as a mask.
 ///
 /// # Complexity
 /// `O(map)` once per trial.
 pub fn explorable_mask(truth: &TruthGrid, start: Cell) -> Vec<bool> {
     let geom = truth.geometry();
-    let mut mask = vec![false; geom.len()];
-    if let Some(s) = geom.try_idx(start).filter(|_| truth.is_free(start)) {
-        flood(truth, s, &mut Vec::new(), |i| !std::mem::replace(&mut mask[i], true));
+    match geom.try_idx(start).filter(|_| truth.is_free(start)) {
+        Some(s) => {
+            let (label, _) = truth.free_components();
+            label.iter().map(|&l| l == label[s]).collect()
+        }
+        None => vec![false; geom.len()],
     }
-    mask
 }
 
 /// The free cells of the largest connected free component, ascending (ties: the component
@@ -74,32 +42,16 @@ pub fn explorable_mask(truth: &TruthGrid, start: Cell) -> Vec<bool> {
 /// # Complexity
 /// `O(map)`: one labelling pass.
 pub fn largest_component(truth: &TruthGrid) -> Vec<u32> {
-    let geom: &GridGeometry = truth.geometry();
-    let mut label = vec![u32::MAX; geom.len()];
-    let mut stack = Vec::new();
-    let (mut best, mut best_len) = (u32::MAX, 0usize);
-    let mut n_labels = 0u32;
-    for i in 0..geom.len() {
-        if label[i] != u32::MAX || !truth.is_free(geom.cell(i)) {
-            continue;
-        }
-        let mut len = 0usize;
-        flood(truth, i, &mut stack, |j| {
-            if label[j] == u32::MAX {
-                label[j] = n_labels;
-                len += 1;
-                true
-            } else {
-                false
-            }
-        });
-        if len > best_len {
-            best_len = len;
-            best = n_labels;
-        }
-        n_labels += 1;
+    let (label, count) = truth.free_components();
+    let mut size = vec![0usize; count];
+    for &l in label.iter().filter(|&&l| l != u32::MAX) {
+        size[l as usize] += 1;
     }
-    (0..geom.len() as u32).filter(|&i| best != u32::MAX && label[i as usize] == best).collect()
+    // Labels follow each component's first cell, so the lowest label wins a tie.
+    let Some(best) = (0..count).max_by_key(|&k| (size[k], std::cmp::Reverse(k))) else {
+        return Vec::new();
+    };
+    (0..label.len() as u32).filter(|&i| label[i as usize] == best as u32).collect()
 }
 
 impl Coverage {

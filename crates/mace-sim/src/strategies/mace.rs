@@ -29,7 +29,7 @@ use crate::view::{Contact, Route, TrialView};
 use crate::windows::{PendingWindow, WindowKind, WindowOutcome, WindowRecord};
 use crate::workspace::Workspace;
 use mace_core::corridor::{
-    CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells, solve_comm_points,
+    CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells,
     solve_comm_points_penalised,
 };
 use mace_core::distance_field::DistanceField;
@@ -481,27 +481,16 @@ fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize], var: &Variants) 
             let snap =
                 |c: [f64; 2]| graph.nearest_vertex_where(c, |v| Some(labels[v as usize]) == home);
             let points = match (snap(centroids[a]), snap(centroids[b])) {
-                (Some(va), Some(vb)) => match &penalty {
-                    None => solve_comm_points(
-                        &graph,
-                        &cfg.comm,
-                        &blocked,
-                        va,
-                        vb,
-                        &mut v.ws.corridor,
-                        &mut memo,
-                    ),
-                    Some(pen) => solve_comm_points_penalised(
-                        &graph,
-                        &cfg.comm,
-                        &blocked,
-                        va,
-                        vb,
-                        pen,
-                        &mut v.ws.corridor,
-                        &mut memo,
-                    ),
-                }
+                (Some(va), Some(vb)) => solve_comm_points_penalised(
+                    &graph,
+                    &cfg.comm,
+                    &blocked,
+                    va,
+                    vb,
+                    penalty.as_deref(),
+                    &mut v.ws.corridor,
+                    &mut memo,
+                )
                 .map(|p| (graph.cell(p.v_i), graph.cell(p.v_j))),
                 _ => None,
             };
@@ -1036,15 +1025,24 @@ mod tests {
         assert!(!w.dropped);
     }
 
+    /// Two robots in [`ROOM`] with a 3 m LiDAR, windows every 100 steps, lookahead 60.
+    fn two_in_the_room() -> SimConfig {
+        SimConfig {
+            team_size: 2,
+            lidar_range_m: 3.0,
+            windows: WindowConfig {
+                interval_steps: 100,
+                lookahead_steps: 60,
+                ..WindowConfig::default()
+            },
+            ..SimConfig::default()
+        }
+    }
+
     #[test]
     fn a_dropped_trip_is_missed_and_no_longer_interrupts() {
         let truth = ascii::parse(ROOM).unwrap().truth;
-        let cfg = SimConfig {
-            team_size: 2,
-            lidar_range_m: 3.0,
-            windows: WindowConfig { interval_steps: 100, lookahead_steps: 60, ..WindowConfig::default() },
-            ..SimConfig::default()
-        };
+        let cfg = two_in_the_room();
         let mut trial = Trial::new("room", &truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
         let (_, mut v) = trial.split();
         v.t = 10;
@@ -1166,16 +1164,7 @@ mod tests {
     #[test]
     fn interrupt_fires_when_an_unforced_window_opens() {
         let truth = ascii::parse(ROOM).unwrap().truth;
-        let cfg = SimConfig {
-            team_size: 2,
-            lidar_range_m: 3.0,
-            windows: WindowConfig {
-                interval_steps: 100,
-                lookahead_steps: 60,
-                ..WindowConfig::default()
-            },
-            ..SimConfig::default()
-        };
+        let cfg = two_in_the_room();
         let delta = cfg.windows.lookahead_steps;
         let interrupted = |t_c_ahead: u64| {
             let mut trial =

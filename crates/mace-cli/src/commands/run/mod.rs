@@ -392,8 +392,8 @@ fn resample(loaded: &mut mapload::LoadedMap, cell_size_m: f64) -> anyhow::Result
             g.resolution_m()
         ))
     })?;
-    let before = mace_core::resample::free_components(&loaded.truth);
-    let after = mace_core::resample::free_components(&coarse);
+    let before = loaded.truth.free_components().1;
+    let after = coarse.free_components().1;
     let c = *coarse.geometry();
     let mut note = format!(
         "resampled from {} x {} cells of {} m to {} x {} cells of {cell_size_m} m, {} -> {}",
