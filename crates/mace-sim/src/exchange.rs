@@ -11,6 +11,21 @@ use mace_core::comm::CommModel;
 use mace_core::fusion::fuse_cells;
 use mace_core::grid::TruthGrid;
 
+/// Who a trial links: the config's communication model, or one of the two reference
+/// conditions that bound what communication can be worth (the strategies `perfect-comm` and
+/// `no-comm`, [`crate::StrategyHooks::link_rule`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LinkRule {
+    /// Links from the config's `comm` model on the true map (every strategy of the paper).
+    #[default]
+    Model,
+    /// Every robot linked to every other at every step: perfect communication.
+    Always,
+    /// Every robot linked at the first step (the team starts together and agrees on its
+    /// first regions), none after: no communication once the team has left the start.
+    StartOnly,
+}
+
 /// The link graph of one step: `linked(a, b)` for every pair, and subteams.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Links {
@@ -24,6 +39,33 @@ impl Links {
     /// No links among `n` robots.
     pub fn none(n: usize) -> Self {
         Self { n, adj: vec![false; n * n], subteam: (0..n).collect() }
+    }
+
+    /// Every robot linked to every other (one subteam).
+    pub fn all(n: usize) -> Self {
+        let mut adj = vec![true; n * n];
+        for a in 0..n {
+            adj[a * n + a] = false;
+        }
+        Self { n, adj, subteam: vec![0; n] }
+    }
+
+    /// The links of step `t` under `rule`: the config's `model` on the true map, everyone,
+    /// or everyone at step 0 and no one after.
+    pub fn for_step(
+        rule: LinkRule,
+        t: u64,
+        truth: &TruthGrid,
+        robots: &[Robot],
+        model: &CommModel,
+    ) -> Self {
+        let n = robots.len();
+        match rule {
+            LinkRule::Model => Self::compute(truth, robots, model),
+            LinkRule::Always => Self::all(n),
+            LinkRule::StartOnly if t == 0 => Self::all(n),
+            LinkRule::StartOnly => Self::none(n),
+        }
     }
 
     /// Links on the true map under `model`, and their components.

@@ -13,7 +13,7 @@ use crate::robot::{Robot, Target, TargetKind};
 use crate::workspace::{FieldKey, Workspace};
 use mace_core::auction::auction_regions;
 use mace_core::distance_field::DistanceField;
-use mace_core::frontier::{FrontierParams, extract_frontiers};
+use mace_core::frontier::{Frontier, FrontierParams, extract_frontiers};
 use mace_core::grid::{Belief, Cell};
 use mace_core::plans::Plan;
 use mace_core::regions::merge_frontier_regions;
@@ -99,11 +99,28 @@ fn within(field: &DistanceField, cut: Option<f64>, c: Cell) -> f64 {
     if cut.is_some_and(|l| d > l) { f64::INFINITY } else { d }
 }
 
+/// Groups smaller than `frontier.min_cells` are noise while a larger one is reachable, except
+/// within `region_done_radius_m` (path distance) of the robot: a small group close by — the
+/// end of a narrow passage seen at an angle, a corner's shadow — is cleared now for little,
+/// where leaving it for a larger one farther off makes some robot come back for it at the
+/// end. With no larger or near group reachable, every small group counts (every explorable
+/// cell must be seen eventually).
+fn drop_far_small_groups(p: &Params<'_>, ws: &mut Workspace, cut: Option<f64>) {
+    let min = p.frontier.min_cells as u32;
+    let near = p.region_done_cells;
+    let field = &ws.robot_field;
+    let counts = |f: &Frontier| f.size >= min || within(field, cut, f.rep) <= near;
+    if ws.frontiers.iter().any(|f| counts(f) && within(field, cut, f.rep).is_finite()) {
+        ws.frontiers.retain(counts);
+    }
+}
+
 /// Everything a target decision needs, into `ws`: frontiers, gains, the robot's field, the
 /// individual region update when due, and `U_front` (`ws.u`) and its distance-free part
 /// (`ws.u_no_d`). Returns `false` when the robot has no frontier at all.
 pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: u64) -> bool {
-    collect_frontiers(robot, p, ws, t);
+    // Every group, small ones included: which small ones count depends on how far they are.
+    collect_frontiers_min(robot, p, ws, t, 1);
     if ws.frontiers.is_empty() {
         return false;
     }
@@ -118,15 +135,7 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
         compute_robot_field(robot, ws);
         cut = None;
     }
-    // Small groups are noise while larger ones are reachable, but every explorable cell must
-    // be seen eventually: with no reachable large group, small ones count too.
-    if !any_reachable(ws, cut) && p.frontier.min_cells > 1 {
-        collect_frontiers_min(robot, p, ws, t, 1);
-        if cut.is_some() && !any_reachable(ws, cut) {
-            compute_robot_field(robot, ws);
-            cut = None;
-        }
-    }
+    drop_far_small_groups(p, ws, cut);
     compute_gains(robot, ws);
     robot.last_frontiers.clone_from(&ws.frontiers);
 
@@ -204,4 +213,46 @@ pub(crate) fn pick_frontier(robot: &mut Robot, ws: &mut Workspace, t: u64) -> Op
     let region = robot.plans.get(robot.id).and_then(|pl| pl.region);
     robot.plans.set(robot.id, Plan { stamp: t, region, frontier: Some(cell) });
     Some(Target { cell, kind: TargetKind::Frontier })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SimConfig;
+    use mace_core::grid::GridGeometry;
+
+    fn group(x: i32, size: u32) -> Frontier {
+        Frontier { rep: Cell::new(x, 0), size, centroid: [f64::from(x), 0.0] }
+    }
+
+    /// On an open corridor 60 cells long, from its west end: a small group counts within
+    /// `region_done_radius_m` of the robot (path distance), and beyond it only while no
+    /// larger or nearer group is reachable.
+    #[test]
+    fn small_groups_count_near_the_robot_or_when_nothing_else_is_left() {
+        let geom = GridGeometry::new(60, 1, 1.0, [0.0, 0.0]).unwrap();
+        let mut cfg = SimConfig::default();
+        cfg.frontier.min_cells = 4;
+        cfg.exploration.region_done_radius_m = 10.0;
+        let p = Params::new(&cfg, &geom);
+        let mut ws = Workspace::new(&geom, 1);
+        ws.robot_field.compute(|_| true, &[Cell::new(0, 0)], None);
+        let reps = |ws: &Workspace| ws.frontiers.iter().map(|f| f.rep.x).collect::<Vec<_>>();
+
+        ws.frontiers = vec![group(5, 2), group(30, 2), group(50, 6)];
+        drop_far_small_groups(&p, &mut ws, None);
+        assert_eq!(reps(&ws), [5, 50], "the far small group waits, the near one counts");
+
+        ws.frontiers = vec![group(30, 2), group(50, 1)];
+        drop_far_small_groups(&p, &mut ws, None);
+        assert_eq!(reps(&ws), [30, 50], "nothing larger or nearer: every small group counts");
+
+        // Beyond a planning radius, the large group is out of reach: the near one remains.
+        ws.frontiers = vec![group(8, 3), group(50, 6)];
+        drop_far_small_groups(&p, &mut ws, Some(20.0));
+        assert_eq!(reps(&ws), [8, 50]);
+        ws.frontiers = vec![group(15, 3), group(50, 6)];
+        drop_far_small_groups(&p, &mut ws, Some(20.0));
+        assert_eq!(reps(&ws), [15, 50], "no group that counts is in reach: every group stays");
+    }
 }

@@ -27,7 +27,7 @@ mod workspace;
 
 pub use batch::{BatchMap, TrialSpec, run_batch, trial_specs};
 pub use config::SimConfig;
-pub use exchange::Links;
+pub use exchange::{LinkRule, Links};
 pub use metrics::{CommStats, StepRecord, TrialResult};
 pub use observer::{Event, StepObserver};
 pub use strategy::{Strategy, StrategyHooks, StrategyInfo};

@@ -13,6 +13,7 @@
 #![doc = include_str!("../../../docs/strategies.md")]
 
 use crate::config::SimConfig;
+use crate::exchange::LinkRule;
 use crate::robot::Target;
 use crate::view::{Contact, Route, TrialView};
 #[cfg(doc)]
@@ -31,6 +32,13 @@ use std::sync::RwLock;
 /// A hook sees the trial through a [`TrialView`]. Hooks are called in robot order and
 /// subteam order, so a strategy that decides from the view alone stays deterministic.
 pub trait StrategyHooks: Send {
+    /// Phase 1: who is linked. Default: the config's communication model
+    /// ([`LinkRule::Model`]); the reference conditions `perfect-comm` and `no-comm` link
+    /// everyone always, or only at the start.
+    fn link_rule(&self) -> LinkRule {
+        LinkRule::Model
+    }
+
     /// Phase 3, before subteam `group` (ascending ids, at least two robots) reacts to its
     /// exchange: whether it must re-auction its regions although its map did not change by
     /// more than `Δm` (Rendezvous does for its meeting).
@@ -111,9 +119,17 @@ impl Strategy {
     pub const Rendezvous: Strategy = Strategy(1);
     /// Default exploration only; exchange whenever in communication.
     pub const Opportunistic: Strategy = Strategy(2);
+    /// Reference condition: default exploration with every robot always linked.
+    pub const PerfectComm: Strategy = Strategy(3);
+    /// Reference condition: default exploration, linked at the start only.
+    pub const NoComm: Strategy = Strategy(4);
 
     /// The paper's three strategies, in report order (what `--strategy all` runs).
     pub const ALL: [Strategy; 3] = [Strategy::Mace, Strategy::Rendezvous, Strategy::Opportunistic];
+
+    /// The two reference conditions that bound what communication is worth on a map,
+    /// perfect communication and none, in report order.
+    pub const BOUNDS: [Strategy; 2] = [Strategy::PerfectComm, Strategy::NoComm];
 
     /// Every registered strategy, in registry order: the built-in ones, then those
     /// registered at run time.
@@ -285,6 +301,9 @@ mod tests {
             Strategy::Mace < Strategy::Rendezvous && Strategy::Rendezvous < Strategy::Opportunistic
         );
         assert!(Strategy::registered().iter().all(|s| !s.description().is_empty()));
+        let bounds: Vec<&str> = Strategy::BOUNDS.iter().map(|s| s.name()).collect();
+        assert_eq!(bounds, ["perfect-comm", "no-comm"]);
+        assert_eq!(Strategy::registered()[3..5], Strategy::BOUNDS);
     }
 
     #[test]

@@ -251,7 +251,8 @@ impl<'a> Trial<'a> {
     }
 
     fn update_links(&mut self) {
-        let links = Links::compute(self.truth, &self.robots, &self.p.cfg.comm);
+        let rule = self.hooks.link_rule();
+        let links = Links::for_step(rule, self.t, self.truth, &self.robots, &self.p.cfg.comm);
         let n = self.robots.len();
         for a in 0..n {
             for b in a + 1..n {
@@ -335,6 +336,23 @@ impl<'a> Trial<'a> {
                     "robot {i}: a route's path must be the view's last one ({target:?})"
                 );
                 r.set_target(target, path);
+            }
+            self.share_plan(i);
+        }
+    }
+
+    /// Robot `i`'s own plan, just decided, told at once to the teammates it is in
+    /// communication with, so that a teammate planning later in the same step sees it.
+    fn share_plan(&mut self, i: usize) {
+        let Some(plan) = self.robots[i].plans.get(i).copied() else { return };
+        for k in 0..self.robots.len() {
+            let reach = if self.p.cfg.multi_hop {
+                self.links.connected(i, k)
+            } else {
+                self.links.linked(i, k)
+            };
+            if k != i && reach {
+                self.robots[k].plans.set(i, plan);
             }
         }
     }

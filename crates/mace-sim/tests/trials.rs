@@ -9,8 +9,8 @@ use mace_core::mapgen::urban::{self, UrbanParams};
 use mace_core::visibility::{FovScratch, for_each_visible};
 use mace_sim::batch::{BatchMap, run_batch, trial_specs};
 use mace_sim::{
-    Event, SimConfig, StepObserver, Strategy, Trial, TrialResult, WindowKind, WindowOutcome,
-    start_cell,
+    Event, LinkRule, SimConfig, StepObserver, Strategy, Trial, TrialResult, WindowKind,
+    WindowOutcome, start_cell,
 };
 
 fn small_maze(seed: u64) -> TruthGrid {
@@ -36,6 +36,10 @@ struct Checker {
     fov: FovScratch,
     steps: u64,
     exchanges: u64,
+    /// Exchanges after the first step.
+    later_exchanges: u64,
+    /// Who the strategy links: the config's model, or a reference condition.
+    rule: LinkRule,
 }
 
 impl Checker {
@@ -46,6 +50,8 @@ impl Checker {
             fov: FovScratch::new(),
             steps: 0,
             exchanges: 0,
+            later_exchanges: 0,
+            rule: LinkRule::Model,
         }
     }
 
@@ -93,6 +99,7 @@ impl Checker {
 impl StepObserver for Checker {
     fn on_start(&mut self, trial: &Trial<'_>) {
         let n = trial.robots().len();
+        self.rule = trial.strategy().build(trial.config(), trial.truth().geometry()).link_rule();
         self.possible = vec![vec![false; trial.truth().len()]; n];
         self.see(trial);
         self.prev_pos = trial.robots().iter().map(|r| r.pos).collect();
@@ -105,8 +112,12 @@ impl StepObserver for Checker {
         let truth = trial.truth();
         let res = truth.geometry().resolution_m();
         let n = self.prev_pos.len();
-        let linked = |a: usize, b: usize| {
-            cfg.comm.in_comms(self.prev_pos[a], self.prev_pos[b], res, |c| truth.is_blocked(c))
+        let linked = |a: usize, b: usize| match self.rule {
+            LinkRule::Model => {
+                cfg.comm.in_comms(self.prev_pos[a], self.prev_pos[b], res, |c| truth.is_blocked(c))
+            }
+            LinkRule::Always => true,
+            LinkRule::StartOnly => self.steps == 0,
         };
         // Components of the link graph (subteams).
         let mut comp: Vec<usize> = (0..n).collect();
@@ -135,6 +146,7 @@ impl StepObserver for Checker {
         for e in events {
             if let Event::Exchange { members, .. } = e {
                 self.exchanges += 1;
+                self.later_exchanges += u64::from(self.steps > 0);
                 assert!(
                     members.iter().all(|&m| comp[m] == comp[members[0]]),
                     "step {}: exchange among {members:?}, which are not in communication",
@@ -183,6 +195,31 @@ fn every_strategy_keeps_the_invariants_and_finishes() {
                 );
             }
         }
+    }
+}
+
+/// The reference conditions: with perfect communication every robot knows, after each
+/// step's exchange, what any robot knew (shared coverage catches up with global coverage at
+/// every step); with none, the team
+/// exchanges at the first step only. Both keep the invariants and finish.
+#[test]
+fn reference_conditions_link_everyone_or_no_one() {
+    let truth = small_maze(7);
+    let cfg = config_for(&truth);
+    let perfect = Strategy::by_name("perfect-comm").unwrap();
+    let none = Strategy::by_name("no-comm").unwrap();
+    for seed in 0..2 {
+        let (r, checker) = run_checked(&truth, &cfg, perfect, seed);
+        assert!(r.finished, "perfect-comm seed {seed}: {} steps", r.steps);
+        // What anyone knew at the end of a step, everyone knows after the next exchange.
+        let steps = r.progress.windows(2);
+        assert!(steps.clone().all(|w| w[1].shared >= w[0].global), "perfect-comm seed {seed}");
+        assert!(checker.later_exchanges > 0);
+        let (r, checker) = run_checked(&truth, &cfg, none, seed);
+        assert!(r.finished, "no-comm seed {seed}: {} steps", r.steps);
+        assert_eq!(checker.later_exchanges, 0, "no-comm seed {seed} exchanged after the start");
+        let pairs = (cfg.team_size * (cfg.team_size - 1) / 2) as u64;
+        assert_eq!(r.comm.link_ups, pairs, "no-comm seed {seed}: every pair linked at the start");
     }
 }
 
@@ -384,5 +421,33 @@ fn a_planning_radius_keeps_the_invariants_and_beyond_the_map_changes_nothing() {
         let (c, checker) = run_checked(&truth, &near, strategy, 0);
         assert!(c.finished, "{strategy}: not finished after {} steps", c.steps);
         assert_eq!(checker.steps, c.steps);
+    }
+}
+
+/// A plan is told to the teammates in communication as soon as it is decided: with perfect
+/// communication every robot holds every teammate's own current plan after every step, so
+/// a robot planning later in a step never picks without knowing what an earlier one chose.
+#[test]
+fn plans_reach_linked_teammates_in_the_step_they_are_made() {
+    let truth = small_urban(3);
+    let cfg = config_for(&truth);
+    let perfect = Strategy::by_name("perfect-comm").unwrap();
+    let start = start_cell(&truth, 1).unwrap();
+    let mut trial = Trial::new("t", &truth, start, &cfg, perfect, 1).unwrap();
+    for _ in 0..300 {
+        trial.step(&mut ());
+        let robots = trial.robots();
+        for r in robots {
+            for other in robots {
+                assert_eq!(
+                    r.plans.get(other.id),
+                    other.plans.get(other.id),
+                    "step {}: robot {} holds an old plan of robot {}",
+                    trial.step_count(),
+                    r.id,
+                    other.id
+                );
+            }
+        }
     }
 }

@@ -175,8 +175,8 @@ enum Closing {
     Met,
     /// Its grace passed without contact.
     Missed,
-    /// The pair met before it opened, on a changed map: it never came due and leaves no
-    /// record.
+    /// The pair met before it opened, on a changed map, neither robot having gone for it: it
+    /// never came due and leaves no record.
     Replaced,
 }
 
@@ -386,6 +386,11 @@ fn on_contact(
         for &b in &group[ia + 1..] {
             let w = &v.robots[a].windows[b];
             let open = t + cfg.windows.lookahead_steps >= w.t_c;
+            // A pair that went for its window (a mandatory rendezvous departs before the
+            // window opens) and meets on the way on a changed map met for that window: it
+            // is rescheduled like any meeting, and recorded and counted as one.
+            let pursued = w.pursued || v.robots[b].windows[a].pursued;
+            let open = open || (map_changed && pursued);
             if open {
                 v.comm.windows_scheduled += 1;
                 v.comm.windows_successful += 1;

@@ -19,7 +19,9 @@ registry! {
     mace,          // Strategy::Mace
     rendezvous,    // Strategy::Rendezvous
     opportunistic, // Strategy::Opportunistic
-    mace_anchor,   // MACE variants (issue 12), then their combination
+    perfect_comm,  // Strategy::PerfectComm: the two reference conditions that bound what
+    no_comm,       // Strategy::NoComm        communication is worth
+    mace_anchor,   // MACE variants, then their combination
     mace_partner,
     mace_frontier,
     mace_cap,
