@@ -218,7 +218,7 @@ fn reference_conditions_link_everyone_or_no_one() {
         let (r, checker) = run_checked(&truth, &cfg, none, seed);
         assert!(r.finished, "no-comm seed {seed}: {} steps", r.steps);
         assert_eq!(checker.later_exchanges, 0, "no-comm seed {seed} exchanged after the start");
-        let pairs = (cfg.team_size * (cfg.team_size - 1) / 2) as u64;
+        let pairs = (cfg.team_size * (cfg.team_size - 1) / 2) as u32;
         assert_eq!(r.comm.link_ups, pairs, "no-comm seed {seed}: every pair linked at the start");
     }
 }
