@@ -331,6 +331,41 @@ pub fn fmt_pct_interval((lo, hi): (f64, f64)) -> String {
     }
 }
 
+/// A captured share in whole percent (`34%`, `-12%`), or `-` for one not given.
+pub fn fmt_share(v: f64) -> String {
+    if v.is_finite() { format!("{:.0}%", 100.0 * v) } else { "-".to_string() }
+}
+
+/// A captured share's interval (`[12%, 55%]`), or `-`.
+pub fn fmt_share_interval((lo, hi): (f64, f64)) -> String {
+    if lo.is_finite() && hi.is_finite() {
+        format!("[{}, {}]", fmt_share(lo), fmt_share(hi))
+    } else {
+        "-".to_string()
+    }
+}
+
+/// Formats captured shares (`stats::paired::CapturedShare`): seeds used, the share and its
+/// 95 % interval. Ends with a newline.
+///
+/// ```text
+/// strategy  seeds  captured share  95% interval
+/// MACE         20             12%  [-8%, 30%]
+/// ```
+pub fn format_share_table(rows: &[(String, paired::CapturedShare)]) -> String {
+    let header = ["strategy", "seeds", "captured share", "95% interval"];
+    let mut table = vec![header.map(String::from).to_vec()];
+    for (name, c) in rows {
+        table.push(vec![
+            name.clone(),
+            c.triples.to_string(),
+            fmt_share(c.share),
+            fmt_share_interval(c.ci),
+        ]);
+    }
+    align(&table, &[false, false, false, true])
+}
+
 /// An interval in whole steps (`[-610, -214]`), or `-`.
 pub fn fmt_steps_interval((lo, hi): (f64, f64)) -> String {
     if lo.is_finite() && hi.is_finite() {

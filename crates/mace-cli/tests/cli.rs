@@ -585,7 +585,8 @@ struct LogContents {
 fn run_writes_every_output() {
     let (dir, map, cfg) = run_fixture("run-all");
     let out = dir.0.join("out");
-    let output = mace_run(&map, &cfg, &out, &["--seeds", "2", "--threads", "2"]);
+    let output =
+        mace_run(&map, &cfg, &out, &["--seeds", "2", "--threads", "2", "--strategy", "paper"]);
     let stdout = text(&output.stdout);
     assert!(stdout.contains("change in finish time; negative = faster"), "{stdout}");
     assert!(stdout.contains("95% interval") && stdout.contains("won/lost/tied"), "{stdout}");
@@ -750,11 +751,69 @@ fn run_writes_every_output() {
     assert!(!none_out.join("windows.csv").exists(), "no windows.csv without windows");
 }
 
+/// The paired t interval's upper end of the mean of `d` at 95 % (`t` quantile of the
+/// degrees of freedom given), for the gain's verdict by hand.
+fn t_upper(d: &[f64], t: f64) -> f64 {
+    let n = d.len() as f64;
+    let mean = d.iter().sum::<f64>() / n;
+    let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    mean + t * (var / n).sqrt()
+}
+
+#[test]
+fn the_default_run_reports_the_bounds_and_the_captured_share() {
+    let (dir, map, cfg) = run_fixture("bounds");
+    let out = dir.0.join("out");
+    let output = mace_run(&map, &cfg, &out, &["--seeds", "10", "--log", "none"]);
+    let stdout = text(&output.stdout);
+    let (header, rows) = read_csv(&out.join("summary.csv"));
+    let steps = |s: &str| -> Vec<f64> {
+        rows.iter().filter(|r| r[1] == s).map(|r| r[6].parse().unwrap()).collect()
+    };
+    let names = ["mace", "rendezvous", "opportunistic", "perfect-comm", "no-comm"];
+    for s in names {
+        assert_eq!(steps(s).len(), 10, "{s}: the default runs the paper's three and the bounds");
+    }
+    assert_eq!(header[6], "steps");
+    // By hand: share = (mean opp − mean S) / (mean opp − mean perfect), given when the gain's
+    // paired t interval (t(9, 0.975) = 2.262157) lies below 0.
+    let (opp, perfect) = (steps("opportunistic"), steps("perfect-comm"));
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let gain_diffs: Vec<f64> = perfect.iter().zip(&opp).map(|(p, o)| p - o).collect();
+    let clear_gain = t_upper(&gain_diffs, 2.262157) < 0.0;
+    let (h, agg) = read_csv(&out.join("aggregate.csv"));
+    let at = |h: &[String], name: &str| h.iter().position(|x| x == name).unwrap();
+    let (hc, comparisons) = read_csv(&out.join("comparisons.csv"));
+    assert_eq!(comparisons.len(), 20, "every ordered pair of five strategies");
+    for s in ["mace", "rendezvous", "no-comm"] {
+        let want = (mean(&opp) - mean(&steps(s))) / (mean(&opp) - mean(&perfect));
+        let row = agg.iter().find(|r| r[1] == s).unwrap();
+        let cell = &row[at(&h, "captured_share")];
+        let c = comparisons.iter().find(|r| r[1] == s && r[2] == "opportunistic").unwrap();
+        assert_eq!(&c[at(&hc, "captured_share")], cell, "{s}: the same share in both files");
+        if clear_gain {
+            let got: f64 = cell.parse().unwrap();
+            assert!((got - want).abs() < 1e-9, "{s}: {got} against {want} by hand");
+            let lo: f64 = row[at(&h, "captured_share_ci_low")].parse().unwrap();
+            let hi: f64 = row[at(&h, "captured_share_ci_high")].parse().unwrap();
+            assert!(lo <= got && got <= hi, "{s}: [{lo}, {hi}] holds {got}");
+        } else {
+            assert_eq!(cell, "", "{s}: no share without a clear gain");
+        }
+    }
+    for s in ["opportunistic", "perfect-comm"] {
+        let row = agg.iter().find(|r| r[1] == s).unwrap();
+        assert_eq!(row[at(&h, "captured_share")], "", "{s} has no share of its own");
+    }
+    assert!(stdout.contains("Perfect communication against Opportunistic:"), "{stdout}");
+    assert_eq!(stdout.contains("captured share = (T_opportunistic"), clear_gain, "{stdout}");
+}
+
 #[test]
 fn a_killed_run_resumes_to_the_same_results() {
     let (dir, map, cfg) = run_fixture("resume");
     let killed = dir.0.join("killed");
-    let common = ["--seeds", "6", "--threads", "1", "--log", "summary"];
+    let common = ["--seeds", "6", "--threads", "1", "--log", "summary", "--strategy", "paper"];
     let mut args = vec!["run", "--map", path_str(&map), "--config", path_str(&cfg)];
     args.extend_from_slice(&common);
     let mut child = Command::new(env!("CARGO_BIN_EXE_mace"))
@@ -819,7 +878,7 @@ fn a_killed_run_resumes_to_the_same_results() {
 #[test]
 fn merged_shards_equal_the_unsharded_run() {
     let (dir, map, cfg) = run_fixture("shards");
-    let common = ["--seeds", "3", "--log", "none"];
+    let common = ["--seeds", "3", "--log", "none", "--strategy", "paper"];
     let whole = dir.0.join("whole");
     mace_run(&map, &cfg, &whole, &common);
     let shards: Vec<PathBuf> = (1..=2).map(|k| dir.0.join(format!("shard{k}"))).collect();
@@ -1187,7 +1246,8 @@ fn ctrl_c_reports_what_is_kept_and_how_to_resume() {
     let out = dir.0.join("cut");
     let child = Command::new(env!("CARGO_BIN_EXE_mace"))
         .args(["run", "--map", path_str(&map), "--config", path_str(&cfg)])
-        .args(["--seeds", "6", "--threads", "1", "--log", "summary", "--out", path_str(&out)])
+        .args(["--seeds", "6", "--threads", "1", "--log", "summary", "--strategy", "paper"])
+        .args(["--out", path_str(&out)])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()

@@ -212,6 +212,120 @@ pub fn compare(a: &[(u64, f64)], b: &[(u64, f64)]) -> Option<PairedComparison> {
     })
 }
 
+/// A strategy's **captured share** of the gain that perfect communication gives over
+/// Opportunistic on one map: `(T_opp − T_S) / (T_opp − T_perfect)` with `T` the mean finish
+/// step over the seeds all three share. 1 (100 %) is as fast as perfect communication, 0 is
+/// Opportunistic, negative is slower than Opportunistic, above 1 faster than perfect
+/// communication.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CapturedShare {
+    /// Seeds present for the strategy, Opportunistic and perfect communication.
+    pub triples: usize,
+    /// `T_opp − T_perfect` on those seeds, steps: the gain there is to capture.
+    pub gain_steps: f64,
+    /// What the paired t interval of the gain says (`Faster`: perfect communication is
+    /// faster than Opportunistic, the only case in which a share is given).
+    pub gain_verdict: Verdict,
+    /// The share (NaN unless `gain_verdict` is `Faster`).
+    pub share: f64,
+    /// Its 95 % interval: a paired bootstrap over seeds (the same resampled seeds for all
+    /// three), expanded percentile. NaN ends when the share is not given, with fewer than
+    /// [`MIN_BOOTSTRAP_PAIRS`] seeds, or when the interval is unbounded (more resamples than
+    /// a tail holds have no gain).
+    pub ci: (f64, f64),
+}
+
+/// The captured share of strategy `s` (see [`CapturedShare`]), from the `(seed, finish
+/// step)` lists of `s`, Opportunistic and perfect communication. `None` with fewer than two
+/// seeds shared by all three.
+///
+/// # Complexity
+/// `O(n log n)` for the matching plus `O(R · n)` for the bootstrap, `R` =
+/// [`BOOTSTRAP_RESAMPLES`].
+pub fn captured_share(
+    s: &[(u64, f64)],
+    opportunistic: &[(u64, f64)],
+    perfect: &[(u64, f64)],
+) -> Option<CapturedShare> {
+    let o: BTreeMap<u64, f64> = opportunistic.iter().copied().collect();
+    let p: BTreeMap<u64, f64> = perfect.iter().copied().collect();
+    let s: BTreeMap<u64, f64> = s.iter().copied().collect();
+    // Per seed: (saved by S, saved by perfect communication), both against Opportunistic.
+    let saved: Vec<(f64, f64)> = s
+        .iter()
+        .filter_map(|(seed, &ts)| Some((o.get(seed)? - ts, o.get(seed)? - p.get(seed)?)))
+        .collect();
+    let n = saved.len();
+    if n < 2 {
+        return None;
+    }
+    let mean = |v: &[(f64, f64)]| {
+        let k = v.len() as f64;
+        (v.iter().map(|x| x.0).sum::<f64>() / k, v.iter().map(|x| x.1).sum::<f64>() / k)
+    };
+    let (num, gain) = mean(&saved);
+    // The gain is perfect communication's saving: "faster" when its interval is above 0.
+    let gain_diffs: Vec<f64> = saved.iter().map(|x| -x.1).collect();
+    let (lo, hi) = paired_t_interval(&gain_diffs, CONFIDENCE);
+    let gain_verdict = Verdict::of_interval(lo, hi);
+    let given = gain_verdict == Verdict::Faster;
+    let ci = if given && n >= MIN_BOOTSTRAP_PAIRS {
+        share_interval(&saved, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, CONFIDENCE)
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+    Some(CapturedShare {
+        triples: n,
+        gain_steps: gain,
+        gain_verdict,
+        share: if given { num / gain } else { f64::NAN },
+        ci,
+    })
+}
+
+/// The expanded percentile interval of `mean(saved.0) / mean(saved.1)` over `resamples`
+/// paired resamples of the seeds. A resample with no gain (`mean(saved.1) ≤ 0`) has no
+/// finite share: such resamples count half in each tail, and when they number at least a
+/// tail's share of all resamples the interval is unbounded and NaN is returned.
+fn share_interval(
+    saved: &[(f64, f64)],
+    resamples: usize,
+    seed: u64,
+    confidence: f64,
+) -> (f64, f64) {
+    let n = saved.len();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut shares = Vec::with_capacity(resamples);
+    let mut no_gain = 0usize;
+    for _ in 0..resamples {
+        let (mut num, mut den) = (0.0, 0.0);
+        for _ in 0..n {
+            let (a, b) = saved[rng.random_range(0..n)];
+            num += a;
+            den += b;
+        }
+        if den > 0.0 {
+            shares.push(num / den);
+        } else {
+            no_gain += 1;
+        }
+    }
+    let tail = expanded_tail(n, confidence);
+    if no_gain as f64 >= tail * resamples as f64 {
+        return (f64::NAN, f64::NAN);
+    }
+    shares.sort_by(f64::total_cmp);
+    // The quantiles are positions among all resamples, the ones without a gain sorted
+    // half below and half above the finite shares.
+    let skip = no_gain as f64 / 2.0;
+    let total = resamples as f64;
+    let at = |p: f64| {
+        let k = ((total - 1.0) * p - skip).clamp(0.0, (shares.len() - 1) as f64);
+        quantile_sorted(&shares, k / (shares.len() - 1).max(1) as f64)
+    };
+    (at(tail), at(1.0 - tail))
+}
+
 /// The paired t interval of the mean of `diffs` at `confidence`: `d̄ ± t_{n−1} · s / √n`
 /// with `s` the sample standard deviation (divide by `n − 1`). NaN ends for fewer than two
 /// values.
@@ -435,6 +549,66 @@ mod tests {
         assert!(once.0 < once.1);
         let other_seed = bootstrap_worst25_interval(&noisy, &b, 2000, 1, 0.95);
         assert_ne!(once, other_seed, "the generator really drives the resampling");
+    }
+
+    #[test]
+    fn captured_share_by_hand() {
+        // Opportunistic 100 200 300, S 90 180 290, perfect 50 150 250 on seeds 0..2: S saves
+        // 10 20 10 (mean 40/3), perfect communication saves 50 every time, so the share is
+        // (40/3) / 50 = 0.26667. Too few seeds for an interval.
+        let c = captured_share(
+            &seeded(&[90.0, 180.0, 290.0]),
+            &seeded(&[100.0, 200.0, 300.0]),
+            &seeded(&[50.0, 150.0, 250.0]),
+        )
+        .unwrap();
+        assert_eq!(c.triples, 3);
+        assert_eq!(c.gain_steps, 50.0);
+        assert_eq!(c.gain_verdict, Verdict::Faster);
+        assert!(close(c.share, 40.0 / 3.0 / 50.0, 1e-12), "{}", c.share);
+        assert!(c.ci.0.is_nan());
+        // Only the seeds all three share count: seed 2 of S has no perfect-comm trial.
+        let c = captured_share(
+            &seeded(&[90.0, 180.0, 290.0]),
+            &seeded(&[100.0, 200.0, 300.0]),
+            &seeded(&[50.0, 150.0]),
+        )
+        .unwrap();
+        assert_eq!(c.triples, 2);
+        assert!(close(c.share, 15.0 / 50.0, 1e-12));
+        // No clear gain: no share.
+        let c = captured_share(
+            &seeded(&[90.0, 180.0, 290.0]),
+            &seeded(&[100.0, 200.0, 300.0]),
+            &seeded(&[90.0, 210.0, 300.0]),
+        )
+        .unwrap();
+        assert_eq!(c.gain_verdict, Verdict::NoClearDifference);
+        assert!(c.share.is_nan());
+        assert!(captured_share(&seeded(&[1.0]), &seeded(&[2.0]), &seeded(&[1.0])).is_none());
+    }
+
+    #[test]
+    fn a_constant_share_has_a_zero_width_interval() {
+        // S saves half of what perfect communication saves on every seed, so every resample
+        // has the share 0.5 exactly.
+        let opp: Vec<f64> = (0..20).map(|i| 1000.0 + 37.0 * f64::from(i % 7)).collect();
+        let gain: Vec<f64> = (0..20).map(|i| 100.0 + 10.0 * f64::from(i % 5)).collect();
+        let perfect: Vec<f64> = opp.iter().zip(&gain).map(|(o, g)| o - g).collect();
+        let s: Vec<f64> = opp.iter().zip(&gain).map(|(o, g)| o - g / 2.0).collect();
+        let c = captured_share(&seeded(&s), &seeded(&opp), &seeded(&perfect)).unwrap();
+        assert!(close(c.share, 0.5, 1e-12));
+        assert!(close(c.ci.0, 0.5, 1e-12) && close(c.ci.1, 0.5, 1e-12), "{:?}", c.ci);
+        // A noisy share has an interval around it, the same on every call.
+        let noisy: Vec<f64> = s
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 40.0 * f64::from((i as u32 * 7) % 5) - 80.0)
+            .collect();
+        let a = captured_share(&seeded(&noisy), &seeded(&opp), &seeded(&perfect)).unwrap();
+        let b = captured_share(&seeded(&noisy), &seeded(&opp), &seeded(&perfect)).unwrap();
+        assert_eq!(a, b);
+        assert!(a.ci.0 < a.share && a.share < a.ci.1, "{a:?}");
     }
 
     #[test]

@@ -138,10 +138,11 @@ pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         run::run(&run_args, out)?;
     }
     let names: Vec<String> = manifest.maps.iter().map(|m| m.name.clone()).collect();
-    if names != MAPS || manifest.strategies != Strategy::ALL || manifest.shard.is_some() {
+    if names != MAPS || manifest.strategies != run::DEFAULT_STRATEGIES || manifest.shard.is_some() {
         return Err(bad_input(format!(
-            "{}: not an experiment directory (it must hold every strategy on {}, unsharded)",
+            "{}: not an experiment directory (it must hold {} on {}, unsharded)",
             args.out.display(),
+            run::DEFAULT_STRATEGIES.map(|s| s.name()).join(", "),
             MAPS.join(", ")
         )));
     }

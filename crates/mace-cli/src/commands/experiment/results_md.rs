@@ -14,7 +14,8 @@ use crate::commands::run::report::{self, MapStats, WindowData, comparison_captio
 use crate::plots::{self, COVERAGE_STEM, FINISH_STEM, WINDOWS_STEM};
 use crate::stats::paired::{BOOTSTRAP_RESAMPLES, Change, PairedComparison, Verdict};
 use crate::stats::{
-    CoverageBand, fmt_pct, fmt_pct_interval, fmt_signed_steps, fmt_steps, fmt_steps_interval,
+    CoverageBand, fmt_pct, fmt_pct_interval, fmt_share, fmt_share_interval, fmt_signed_steps,
+    fmt_steps, fmt_steps_interval,
 };
 use crate::windows_report::{Group, Pursuit, TABLE_NOTE, markdown_table};
 use mace_sim::Strategy;
@@ -210,13 +211,16 @@ fn effort(records: &[&TrialRecord], map: &str, s: Strategy) -> Effort {
 }
 
 /// Fraction of the common steps (up to the shortest curve) at which `who`'s mean of `pick`
-/// is above every other strategy's.
+/// is above every other strategy's among the paper's three (the reference conditions are
+/// bounds, not rivals).
 fn lead_fraction(
     bands: &[(Strategy, CoverageBand)],
     who: Strategy,
     pick: impl Fn(&CoverageBand, usize) -> f64,
 ) -> f64 {
     let Some((_, mine)) = bands.iter().find(|(s, _)| *s == who) else { return 0.0 };
+    let bands: Vec<&(Strategy, CoverageBand)> =
+        bands.iter().filter(|(s, _)| Strategy::ALL.contains(s)).collect();
     let others: Vec<&CoverageBand> =
         bands.iter().filter(|(s, _)| *s != who).map(|(_, b)| b).collect();
     let n = bands.iter().map(|(_, b)| b.steps.len()).min().unwrap_or(0);
@@ -236,7 +240,10 @@ fn first_step_at(band: &CoverageBand, level: f64) -> Option<u64> {
 pub(super) fn results_markdown(inp: &ReportInputs<'_>) -> String {
     let manifest = inp.manifest;
     let strategies = &manifest.strategies;
-    let pairs = report_pairs(strategies);
+    // The reference conditions have their own section; the paired tables compare strategies.
+    let compared: Vec<Strategy> =
+        strategies.iter().copied().filter(|s| !Strategy::BOUNDS.contains(s)).collect();
+    let pairs = report_pairs(&compared);
     let mut md = String::new();
     let last_seed = manifest.seed_base + manifest.seeds - 1;
     let seeds = format!("{}–{last_seed}", manifest.seed_base);
@@ -362,6 +369,7 @@ pub(super) fn results_markdown(inp: &ReportInputs<'_>) -> String {
     for m in &manifest.maps {
         let _ = writeln!(md, "![Finish steps on {0}]({FIGURES_DIR}/{FINISH_STEM}_{0}.png)", m.name);
     }
+    bounds_section(&mut md, inp.stats, &compared, &seeds);
 
     coverage_section(&mut md, inp);
     connectivity_section(&mut md, inp.conn);
@@ -387,10 +395,143 @@ pub(super) fn results_markdown(inp: &ReportInputs<'_>) -> String {
     md
 }
 
+/// A captured share and its interval as a table cell: `34 % [12 %, 55 %]`, or why none is
+/// given.
+fn share_cell(m: &MapStats, s: Strategy) -> String {
+    match m.share(s) {
+        Some(c) if c.share.is_finite() => {
+            format!("{} {}", fmt_share(c.share), fmt_share_interval(c.ci))
+        }
+        Some(_) => "— (no clear gain)".to_string(),
+        None => "—".to_string(),
+    }
+}
+
+/// The information bounds: perfect and no communication against Opportunistic, the gain
+/// there is to capture, and each strategy's captured share of it.
+fn bounds_section(md: &mut String, stats: &[MapStats], compared: &[Strategy], seeds: &str) {
+    let (perfect, none, opp) = (Strategy::PerfectComm, Strategy::NoComm, Strategy::Opportunistic);
+    if !stats.iter().any(|m| m.comparison(perfect, opp).is_some()) {
+        return;
+    }
+    let _ = writeln!(md, "\n## What communication is worth: the information bounds\n");
+    let _ = writeln!(
+        md,
+        "Two reference conditions run on the same maps and seeds, paired like any strategy, each with the \
+         default exploration (the frontier and region planning all strategies share): *{}* (`{}`: every robot \
+         linked to every other at every step, whatever the walls) and *{}* (`{}`: no link after the start). \
+         They bound what any communication strategy can win or lose. A strategy's **captured share** of the \
+         gain is `(T_Opportunistic − T_strategy) / (T_Opportunistic − T_perfect)` with `T` the mean finish \
+         step on seeds {seeds}: 100 % is as fast as perfect communication, 0 % is Opportunistic, below 0 is \
+         slower than Opportunistic. Its 95 % interval is a paired bootstrap over seeds ({BOOTSTRAP_RESAMPLES} \
+         resamples, the same seeds for all three, expanded percentile); no share is given where perfect \
+         communication is not clearly faster than Opportunistic. Details: [`statistics.md`](statistics.md).\n",
+        label(perfect),
+        perfect.name(),
+        label(none),
+        none.name(),
+    );
+    let others: Vec<Strategy> = compared.iter().copied().filter(|&s| s != opp).collect();
+    let _ = write!(
+        md,
+        "| map | Opportunistic, mean | {} vs Opportunistic | {} vs Opportunistic | {} vs {} | gain to capture, steps |",
+        label(perfect),
+        label(none),
+        label(none),
+        label(perfect)
+    );
+    for s in &others {
+        let _ = write!(md, " captured share, {} |", label(*s));
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "|{}", "---|".repeat(6 + others.len()));
+    let cell = |m: &MapStats, a, b| {
+        m.comparison(a, b).map_or("—".to_string(), |c| {
+            format!(
+                "{} {} {}",
+                fmt_pct(c.mean.pct),
+                fmt_pct_interval(c.mean.ci_pct),
+                c.mean.verdict.as_str()
+            )
+        })
+    };
+    for m in stats {
+        let Some(gain) = m.comparison(perfect, opp) else { continue };
+        let _ = write!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            m.map,
+            fmt_steps(gain.mean.b),
+            cell(m, perfect, opp),
+            cell(m, none, opp),
+            cell(m, none, perfect),
+            fmt_steps(-gain.mean.steps),
+        );
+        for &s in &others {
+            let _ = write!(md, " {} |", share_cell(m, s));
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md);
+    for m in stats {
+        let Some(gain) = m.comparison(perfect, opp) else { continue };
+        let mut sentence = format!(
+            "- **{}**: {} {} Opportunistic ({})",
+            m.map,
+            label(perfect),
+            relation(gain.mean.verdict),
+            change_text(&gain.mean)
+        );
+        if let Some(c) = m.comparison(none, perfect) {
+            let _ = write!(
+                sentence,
+                "; {} {} {} ({})",
+                label(none),
+                relation(c.mean.verdict),
+                label(perfect),
+                change_text(&c.mean)
+            );
+        }
+        let shares: Vec<String> = others
+            .iter()
+            .filter_map(|&s| {
+                let c = m.share(s)?;
+                c.share.is_finite().then(|| {
+                    format!(
+                        "{} captures {} of the gain ({})",
+                        label(s),
+                        fmt_share(c.share),
+                        interval_words(c.ci)
+                    )
+                })
+            })
+            .collect();
+        if !shares.is_empty() {
+            let _ = write!(sentence, "; {}", shares.join(", "));
+        }
+        let _ = writeln!(md, "{sentence}.");
+    }
+}
+
+/// `95 % interval [12%, 55%]`, or that the interval could not be bounded.
+fn interval_words(ci: (f64, f64)) -> String {
+    if ci.0.is_finite() && ci.1.is_finite() {
+        format!("95 % interval {}", fmt_share_interval(ci))
+    } else {
+        "no finite interval".to_string()
+    }
+}
+
+/// Whether `s` is a variant of MACE: neither one of the paper's three nor a reference
+/// condition.
+fn is_variant(s: Strategy) -> bool {
+    !Strategy::ALL.contains(&s) && !Strategy::BOUNDS.contains(&s)
+}
+
 /// The pairs of the ablation table: each variant against paper MACE, Opportunistic and
 /// Rendezvous.
 fn ablation_pairs(strategies: &[Strategy]) -> Vec<(Strategy, Strategy)> {
-    let variants = strategies.iter().filter(|s| !Strategy::ALL.contains(s));
+    let variants = strategies.iter().filter(|s| is_variant(**s));
     variants.flat_map(|&v| Strategy::ALL.map(|b| (v, b))).collect()
 }
 
@@ -420,7 +561,7 @@ fn ablation_section(md: &mut String, inp: &ReportInputs<'_>, ab: &Ablation) {
     let pairs = ablation_pairs(&ab.strategies);
     let refs: Vec<&TrialRecord> = ab.records.iter().collect();
     let variant_trials: Vec<&TrialRecord> =
-        refs.iter().copied().filter(|r| !Strategy::ALL.contains(&r.row.key.strategy)).collect();
+        refs.iter().copied().filter(|r| is_variant(r.row.key.strategy)).collect();
     let _ = writeln!(md, "\n## Ablation: variants of MACE\n");
     let _ = writeln!(
         md,
@@ -434,11 +575,32 @@ fn ablation_section(md: &mut String, inp: &ReportInputs<'_>, ab: &Ablation) {
         variant_trials.iter().filter(|r| r.row.finished).count(),
         variant_trials.len()
     );
-    for &s in ab.strategies.iter().filter(|s| !Strategy::ALL.contains(s)) {
+    for &s in ab.strategies.iter().filter(|s| is_variant(**s)) {
         let _ = writeln!(md, "- **{}** (`{}`): {}.", label(s), s.name(), s.description());
     }
     let _ = writeln!(md, "\n{}.\n", comparison_caption("the strategy in *against*"));
     comparison_table(md, &ab.stats, &pairs, false);
+    let shown: Vec<Strategy> = ab
+        .strategies
+        .iter()
+        .copied()
+        .filter(|s| ![Strategy::Opportunistic, Strategy::PerfectComm, Strategy::NoComm].contains(s))
+        .collect();
+    if ab.stats.iter().any(|m| !m.shares.is_empty()) {
+        let _ = writeln!(md, "\n### Captured share of the perfect-communication gain\n");
+        let _ = writeln!(
+            md,
+            "Each strategy's `(T_Opportunistic − T_strategy) / (T_Opportunistic − T_perfect)` on the same seeds, \
+             with its 95 % paired-bootstrap interval (see *What communication is worth* above).\n"
+        );
+        let names: Vec<&str> = shown.iter().map(|s| label(*s)).collect();
+        let _ = writeln!(md, "| map | {} |", names.join(" | "));
+        let _ = writeln!(md, "|---|{}", "---|".repeat(shown.len()));
+        for m in &ab.stats {
+            let cells: Vec<String> = shown.iter().map(|&s| share_cell(m, s)).collect();
+            let _ = writeln!(md, "| {} | {} |", m.map, cells.join(" | "));
+        }
+    }
     let combo = Strategy::by_name("mace-adaptive");
     if let Some(c) = combo {
         let _ = writeln!(md, "\n### The combination against the targets\n");

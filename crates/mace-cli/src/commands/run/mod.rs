@@ -57,7 +57,8 @@ pub struct Args {
     /// Seeds per map and strategy: `seed_base .. seed_base + N` [default: 20].
     #[arg(long, value_name = "N", value_parser = super::whole_number, allow_negative_numbers = true)]
     pub seeds: Option<u64>,
-    /// Strategies, comma-separated, or `all` (the paper's three) [default: all].
+    /// Strategies, comma-separated, or a set: `all` (the paper's three and the bounds
+    /// perfect-comm and no-comm), `paper`, `bounds` [default: all].
     #[arg(long, value_name = "LIST", long_help = strategy_help())]
     pub strategy: Option<String>,
     /// Config laid over every map's own config (YAML, see docs/config.md): the fields it
@@ -190,9 +191,11 @@ impl RunPlan {
 /// `--strategy`'s long help: every registered strategy with its description.
 fn strategy_help() -> String {
     let mut help = String::from(
-        "Strategies, comma-separated: any registered name below, or `all` for the paper's \
-         three (mace, rendezvous, opportunistic) [default: all]. Trials and reports follow \
-         the order below, however the list is typed.\n",
+        "Strategies, comma-separated: any registered name below, or a set: `all` (the \
+         paper's three, mace, rendezvous and opportunistic, and the two reference conditions \
+         perfect-comm and no-comm that bound what communication is worth), `paper` (the \
+         three) or `bounds` (the two) [default: all]. Trials and reports follow the order \
+         below, however the list is typed.\n",
     );
     for s in Strategy::registered() {
         help.push_str(&format!("\n  {:<15} {}", s.name(), s.description()));
@@ -200,27 +203,37 @@ fn strategy_help() -> String {
     help
 }
 
-/// Parses `--strategy`: a comma-separated list of registered names, or `all` (the paper's
-/// three, [`Strategy::ALL`]), returned deduplicated in registry order (the canonical order,
+/// The strategies of a run without `--strategy` (and of `--strategy all`): the paper's
+/// three, then the two reference conditions that bound what communication is worth.
+pub const DEFAULT_STRATEGIES: [Strategy; 5] = [
+    Strategy::Mace,
+    Strategy::Rendezvous,
+    Strategy::Opportunistic,
+    Strategy::PerfectComm,
+    Strategy::NoComm,
+];
+
+/// The named sets `--strategy` takes beside strategy names.
+const STRATEGY_SETS: [(&str, &[Strategy]); 3] =
+    [("all", &DEFAULT_STRATEGIES), ("paper", &Strategy::ALL), ("bounds", &Strategy::BOUNDS)];
+
+/// Parses `--strategy`: a comma-separated list of registered names and named sets (`all`:
+/// [`DEFAULT_STRATEGIES`]; `paper`: the paper's three, [`Strategy::ALL`]; `bounds`:
+/// perfect-comm and no-comm), returned deduplicated in registry order (the canonical order,
 /// however the list was typed).
 ///
 /// # Errors
 /// Bad input for an unknown name or an empty list.
 pub fn parse_strategies(list: &str) -> anyhow::Result<Vec<Strategy>> {
-    if list.trim().eq_ignore_ascii_case("all") {
-        return Ok(Strategy::ALL.to_vec());
-    }
     let mut picked = Vec::new();
-    for name in list.split(',').filter(|s| !s.trim().is_empty()) {
-        if name.trim().eq_ignore_ascii_case("all") {
-            return Err(bad_input(
-                "--strategy: `all` stands alone (it already means every strategy)",
-            ));
+    for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        match STRATEGY_SETS.iter().find(|(set, _)| set.eq_ignore_ascii_case(name)) {
+            Some((_, set)) => picked.extend_from_slice(set),
+            None => picked.push(name.parse::<Strategy>().bad_input(|| "--strategy")?),
         }
-        picked.push(name.trim().parse::<Strategy>().bad_input(|| "--strategy")?);
     }
     if picked.is_empty() {
-        return Err(bad_input("--strategy: empty list (give names or `all`)"));
+        return Err(bad_input("--strategy: empty list (give names, `all`, `paper` or `bounds`)"));
     }
     picked.sort_unstable();
     picked.dedup();
@@ -713,11 +726,16 @@ mod tests {
     fn strategies_come_back_in_canonical_order() {
         let s = parse_strategies("opportunistic, mace,mace").unwrap();
         assert_eq!(s, [Strategy::Mace, Strategy::Opportunistic]);
-        assert_eq!(parse_strategies("ALL").unwrap(), Strategy::ALL);
+        assert_eq!(parse_strategies("ALL").unwrap(), DEFAULT_STRATEGIES);
+        assert_eq!(parse_strategies("all,mace").unwrap(), DEFAULT_STRATEGIES);
+        assert_eq!(parse_strategies("paper").unwrap(), Strategy::ALL);
+        assert_eq!(parse_strategies("bounds,paper").unwrap(), DEFAULT_STRATEGIES);
+        assert_eq!(
+            parse_strategies("bounds, opportunistic").unwrap(),
+            [Strategy::Opportunistic, Strategy::PerfectComm, Strategy::NoComm]
+        );
         assert!(crate::error::is_bad_input(&parse_strategies("mace,nope").unwrap_err()));
         assert!(parse_strategies(",").is_err());
-        let e = crate::error::one_line(&parse_strategies("all,mace").unwrap_err());
-        assert!(e.contains("`all` stands alone"), "{e}");
     }
 
     #[test]

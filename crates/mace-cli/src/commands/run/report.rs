@@ -15,7 +15,7 @@ use crate::plots::{
     self, COVERAGE_STEM, CoveragePlotInput, FINISH_STEM, FinishPlotInput, WINDOWS_STEM,
     WindowBarGroup, WindowPlotInput,
 };
-use crate::stats::paired::{self, Change, PairedComparison, SIGN_CONVENTION};
+use crate::stats::paired::{self, CapturedShare, Change, PairedComparison, SIGN_CONVENTION};
 use crate::stats::{self, CoverageBand, FinishStats};
 use crate::windows_report::{self, ExploreByTrialGroup, StrategyWindows, WINDOWS_FILE, WindowRow};
 use mace_sim::Strategy;
@@ -31,8 +31,11 @@ pub const PLOTS_DIR: &str = "plots";
 
 /// Columns of `aggregate.csv`, in order. The `*_vs_opportunistic*` columns are empty on
 /// Opportunistic's own row and on maps without Opportunistic trials; interval ends are empty
-/// with fewer than two paired seeds.
-pub const AGGREGATE_HEADER: [&str; 29] = [
+/// with fewer than two paired seeds. The `captured_share*` columns (a fraction: 1 = as fast
+/// as perfect communication, 0 = Opportunistic) are filled when the map has Opportunistic
+/// and perfect-comm trials and perfect communication is clearly faster there, on every
+/// other strategy's row (interval ends need 8 seeds).
+pub const AGGREGATE_HEADER: [&str; 32] = [
     "map",
     "strategy",
     "trials",
@@ -62,11 +65,16 @@ pub const AGGREGATE_HEADER: [&str; 29] = [
     "worst25_change_vs_opportunistic_ci_low_pct",
     "worst25_change_vs_opportunistic_ci_high_pct",
     "worst25_verdict_vs_opportunistic",
+    "captured_share",
+    "captured_share_ci_low",
+    "captured_share_ci_high",
 ];
 
 /// Columns of `comparisons.csv`, in order: one row per map and ordered pair of distinct
-/// strategies (`strategy` judged against `baseline`).
-pub const COMPARISONS_HEADER: [&str; 27] = [
+/// strategies (`strategy` judged against `baseline`). The `captured_share*` columns are
+/// `strategy`'s captured share, as in [`AGGREGATE_HEADER`], on the rows whose baseline is
+/// Opportunistic.
+pub const COMPARISONS_HEADER: [&str; 30] = [
     "map",
     "strategy",
     "baseline",
@@ -94,6 +102,9 @@ pub const COMPARISONS_HEADER: [&str; 27] = [
     "worst25_ci_low_pct",
     "worst25_ci_high_pct",
     "worst25_verdict",
+    "captured_share",
+    "captured_share_ci_low",
+    "captured_share_ci_high",
 ];
 
 /// The label of a strategy in tables and figures.
@@ -112,12 +123,21 @@ pub struct MapStats {
     /// `(A, B, A against B)` for every ordered pair of distinct strategies in
     /// `strategies` that share at least one seed, A in run order, then B.
     pub comparisons: Vec<(Strategy, Strategy, PairedComparison)>,
+    /// Each strategy's captured share of the gain perfect communication gives over
+    /// Opportunistic, in run order, when the map has trials of both (every strategy but
+    /// those two).
+    pub shares: Vec<(Strategy, CapturedShare)>,
 }
 
 impl MapStats {
     /// The paired comparison of `a` against the baseline `b`, when both have trials here.
     pub fn comparison(&self, a: Strategy, b: Strategy) -> Option<&PairedComparison> {
         self.comparisons.iter().find(|(x, y, _)| *x == a && *y == b).map(|(_, _, c)| c)
+    }
+
+    /// The captured share of `s`, when the map has it.
+    pub fn share(&self, s: Strategy) -> Option<&CapturedShare> {
+        self.shares.iter().find(|(x, _)| *x == s).map(|(_, c)| c)
     }
 
     /// Whether Opportunistic has trials on this map.
@@ -167,7 +187,26 @@ pub fn finish_stats(
                     }
                 }
             }
-            (!per.is_empty()).then(|| MapStats { map: map.clone(), strategies: per, comparisons })
+            let of = |s: Strategy| seeds.iter().find(|(x, _)| *x == s).map(|(_, v)| v.as_slice());
+            let mut shares = Vec::new();
+            if let (Some(opp), Some(perfect)) =
+                (of(Strategy::Opportunistic), of(Strategy::PerfectComm))
+            {
+                for (s, mine) in &seeds {
+                    if [Strategy::Opportunistic, Strategy::PerfectComm].contains(s) {
+                        continue;
+                    }
+                    if let Some(c) = paired::captured_share(mine, opp, perfect) {
+                        shares.push((*s, c));
+                    }
+                }
+            }
+            (!per.is_empty()).then(|| MapStats {
+                map: map.clone(),
+                strategies: per,
+                comparisons,
+                shares,
+            })
         })
         .collect()
 }
@@ -223,8 +262,9 @@ pub fn write_aggregate(dir: &Path, stats: &[MapStats]) -> anyhow::Result<()> {
                         row.extend(change_cells(&c.worst25));
                         row.push(c.worst25.verdict.as_str().to_string());
                     }
-                    None => row.resize(AGGREGATE_HEADER.len(), String::new()),
+                    None => row.resize(AGGREGATE_HEADER.len() - 3, String::new()),
                 }
+                row.extend(share_cells(m.share(*s)));
                 w.write_record(&row)?;
             }
         }
@@ -250,11 +290,20 @@ pub fn write_aggregate(dir: &Path, stats: &[MapStats]) -> anyhow::Result<()> {
                 row.extend([num(c.worst25.a), num(c.worst25.b)]);
                 row.extend(change_cells(&c.worst25));
                 row.push(c.worst25.verdict.as_str().to_string());
+                row.extend(share_cells(
+                    (*b == Strategy::Opportunistic).then(|| m.share(*a)).flatten(),
+                ));
                 w.write_record(&row)?;
             }
         }
         Ok(())
     })
+}
+
+/// The three CSV cells of a captured share: the share and its interval, empty when there is
+/// none (or it is not given).
+fn share_cells(c: Option<&CapturedShare>) -> [String; 3] {
+    c.map_or_else(Default::default, |c| [num(c.share), num(c.ci.0), num(c.ci.1)])
 }
 
 /// The comparison rows against Opportunistic of one map, for the terminal table (every
@@ -309,6 +358,37 @@ pub fn print_tables(out: &mut dyn Write, stats: &[MapStats]) -> anyhow::Result<(
                 }
             }
         }
+        print_shares(out, m)?;
+    }
+    Ok(())
+}
+
+/// The line above every captured-share table: what the share is and how to read it.
+pub const SHARE_CAPTION: &str = "captured share = (T_opportunistic − T_strategy) /      (T_opportunistic − T_perfect-comm), mean finish steps on the seeds all three share;      100 % = as fast as perfect communication, 0 % = Opportunistic, below 0 = slower than      Opportunistic; 95 % interval: paired bootstrap over seeds";
+
+/// Prints the map's captured shares, or why there are none, when it has Opportunistic and
+/// perfect-comm trials.
+fn print_shares(out: &mut dyn Write, m: &MapStats) -> anyhow::Result<()> {
+    let Some(gain) = m.comparison(Strategy::PerfectComm, Strategy::Opportunistic) else {
+        return Ok(());
+    };
+    writeln!(
+        out,
+        "Perfect communication against Opportunistic: {} {} ({}): {} steps on the mean to gain",
+        stats::fmt_pct(gain.mean.pct),
+        stats::fmt_pct_interval(gain.mean.ci_pct),
+        gain.mean.verdict.as_str(),
+        stats::fmt_steps(-gain.mean.steps),
+    )?;
+    if gain.mean.verdict != paired::Verdict::Faster {
+        writeln!(out, "  not clearly faster than Opportunistic: no captured share is given")?;
+        return Ok(());
+    }
+    let rows: Vec<(String, CapturedShare)> =
+        m.shares.iter().map(|(s, c)| (label(*s).to_string(), *c)).collect();
+    if !rows.is_empty() {
+        writeln!(out, "{SHARE_CAPTION}:")?;
+        write!(out, "{}", stats::format_share_table(&rows))?;
     }
     Ok(())
 }
@@ -589,6 +669,56 @@ pub(crate) mod tests {
         // Rendezvous minus MACE: +30 +10 +35 +20 → mean +23.75; Rendezvous is slower.
         assert_eq!(&rv[8], "23.75");
         assert_eq!(&rv[17], "slower");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn captured_share_by_hand_in_csvs_and_terminal() {
+        // `records()` plus perfect communication at 90 95 80 105: Opportunistic's mean is
+        // 112.5, perfect communication's 92.5, so the gain is 20 steps. MACE (mean 105)
+        // saves 7.5 of them, a share of 0.375; Rendezvous (128.75) loses 16.25, -0.8125.
+        let mut recs = records();
+        for (seed, steps) in [90, 95, 80, 105].into_iter().enumerate() {
+            recs.push(record("maze", Strategy::PerfectComm, seed as u64, steps));
+        }
+        let refs: Vec<&TrialRecord> = recs.iter().collect();
+        let strategies =
+            [Strategy::Mace, Strategy::Rendezvous, Strategy::Opportunistic, Strategy::PerfectComm];
+        let stats = finish_stats(&["maze".into()], &strategies, &refs);
+        assert_eq!(stats[0].share(Strategy::Mace).unwrap().share, 0.375);
+        assert_eq!(stats[0].share(Strategy::Rendezvous).unwrap().share, -0.8125);
+        assert!(stats[0].share(Strategy::Opportunistic).is_none());
+        assert!(stats[0].share(Strategy::PerfectComm).is_none());
+        let dir = temp_dir("share");
+        write_aggregate(&dir, &stats).unwrap();
+        let mut reader = csv::Reader::from_path(dir.join(AGGREGATE_FILE)).unwrap();
+        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        let at = |h: &[&str], name: &str| h.iter().position(|x| *x == name).unwrap();
+        let share = at(&AGGREGATE_HEADER, "captured_share");
+        assert_eq!(&rows[0][share], "0.375");
+        assert_eq!(&rows[1][share], "-0.8125");
+        assert_eq!(&rows[2][share], "", "Opportunistic has no share");
+        let mut reader = csv::Reader::from_path(dir.join(COMPARISONS_FILE)).unwrap();
+        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        let share = at(&COMPARISONS_HEADER, "captured_share");
+        for r in &rows {
+            let want = match (&r[1], &r[2]) {
+                ("mace", "opportunistic") => "0.375",
+                ("rendezvous", "opportunistic") => "-0.8125",
+                _ => "",
+            };
+            assert_eq!(&r[share], want, "{r:?}");
+        }
+        let mut out = Vec::new();
+        print_tables(&mut out, &stats).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.contains("20 steps on the mean to gain"), "{text}");
+        assert!(text.contains("captured share = (T_opportunistic"), "{text}");
+        let line = |name: &str| {
+            text.lines().find(|l| l.starts_with(name) && l.trim_end().ends_with('-')).unwrap()
+        };
+        assert!(line("MACE ").contains("38%"), "{text}");
+        assert!(line("Rendezvous ").contains("-81%"), "{text}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
