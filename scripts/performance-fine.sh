@@ -110,7 +110,7 @@ if [[ $skip != *" sweep "* ]]; then
   for side in base head; do
     rm -rf "$out/$side-sweep"
     start=$(date +%s.%N)
-    "$out/mace-$side" run --map maze,tunnels,tunnels_modified,urban --seeds 20 --log none \
+    "$out/mace-$side" run --map maze,tunnels,tunnels_modified,urban --strategy mace,rendezvous,opportunistic --seeds 20 --log none \
       --threads 2 --out "$out/$side-sweep" >/dev/null 2>"$out/$side-sweep.log"
     sweep[$side]=$(python3 -c "print(round($(date +%s.%N) - $start, 1))")
   done

@@ -26,8 +26,8 @@ PY
 
 echo "== 1. the paper's whole experiment, CSVs only, 2 threads vs 1 thread"
 rm -rf "$out/exp2" "$out/exp1"
-read -r wall2 rss2 < <(t $mace run --map maze,tunnels,tunnels_modified,urban --seeds 20 --log none --threads 2 --out "$out/exp2")
-read -r wall1 rss1 < <(t $mace run --map maze,tunnels,tunnels_modified,urban --seeds 20 --log none --threads 1 --out "$out/exp1")
+read -r wall2 rss2 < <(t $mace run --map maze,tunnels,tunnels_modified,urban --strategy mace,rendezvous,opportunistic --seeds 20 --log none --threads 2 --out "$out/exp2")
+read -r wall1 rss1 < <(t $mace run --map maze,tunnels,tunnels_modified,urban --strategy mace,rendezvous,opportunistic --seeds 20 --log none --threads 1 --out "$out/exp1")
 same=$(cmp <(strip_wall "$out/exp2/summary.csv") <(strip_wall "$out/exp1/summary.csv") && cmp "$out/exp2/progress.csv" "$out/exp1/progress.csv" && echo identical || echo DIFFERENT)
 echo "experiment: 2 threads ${wall2} s, 1 thread ${wall1} s, speed-up $(python3 -c "print(round($wall1/$wall2, 2))")x, outputs $same (target: under 180 s, at least 1.8x)"
 

@@ -1104,6 +1104,51 @@ mod tests {
         (md, stats)
     }
 
+    /// The bounds section: perfect and no communication against Opportunistic and the
+    /// captured shares by hand (the numbers of `report::tests`), and the paired tables
+    /// leave the reference conditions to it.
+    #[test]
+    fn the_bounds_section_reports_the_gain_and_the_captured_shares() {
+        let mut recs = records();
+        for (seed, (p, n)) in [(90, 230), (95, 240), (80, 210), (105, 250)].into_iter().enumerate()
+        {
+            let rec = crate::commands::run::report::tests::record;
+            recs.push(rec("maze", Strategy::PerfectComm, seed as u64, p));
+            recs.push(rec("maze", Strategy::NoComm, seed as u64, n));
+        }
+        let refs: Vec<&TrialRecord> = recs.iter().collect();
+        let all = crate::commands::run::DEFAULT_STRATEGIES;
+        let stats = report::finish_stats(&["maze".into()], &all, &refs);
+        let mut m = manifest(4);
+        m.strategies = all.to_vec();
+        let md = results_markdown(&ReportInputs {
+            manifest: &m,
+            stats: &stats,
+            stats20: None,
+            records: &refs,
+            conn: &[],
+            windows: None,
+            ablation: None,
+        });
+        assert!(md.contains("## What communication is worth: the information bounds"), "{md}");
+        let row = md.lines().find(|l| l.starts_with("| maze | 112 |")).expect("the bounds row");
+        // Gain 112.5 − 92.5 = 20 steps; MACE 0.375 → 38 %, Rendezvous −0.8125 → −81 %.
+        assert!(row.contains("| 20 |"), "{row}");
+        assert!(row.contains("38%") && row.contains("-81%"), "{row}");
+        assert!(md.contains("MACE captures 38% of the gain"), "{md}");
+        let paired: Vec<&str> = md
+            .lines()
+            .skip_while(|l| !l.starts_with("### Paired comparisons"))
+            .take_while(|l| !l.starts_with("## What communication"))
+            .filter(|l| l.starts_with("| maze"))
+            .collect();
+        assert!(!paired.is_empty());
+        assert!(
+            paired.iter().all(|l| !l.contains("Perfect comm") && !l.contains("No comm")),
+            "{paired:?}"
+        );
+    }
+
     /// The ablation section: every variant paired with the paper's three, the targets of
     /// the combination, and the window tables.
     #[test]
