@@ -364,7 +364,10 @@ pub fn print_tables(out: &mut dyn Write, stats: &[MapStats]) -> anyhow::Result<(
 }
 
 /// The line above every captured-share table: what the share is and how to read it.
-pub const SHARE_CAPTION: &str = "captured share = (T_opportunistic − T_strategy) /      (T_opportunistic − T_perfect-comm), mean finish steps on the seeds all three share;      100 % = as fast as perfect communication, 0 % = Opportunistic, below 0 = slower than      Opportunistic; 95 % interval: paired bootstrap over seeds";
+pub const SHARE_CAPTION: &str = "captured share = (T_opportunistic − T_strategy) / \
+    (T_opportunistic − T_perfect-comm), mean finish steps on the seeds all three share; 100 % = \
+    as fast as perfect communication, 0 % = Opportunistic, below 0 = slower than \
+    Opportunistic; 95 % interval: paired bootstrap over seeds";
 
 /// Prints the map's captured shares, or why there are none, when it has Opportunistic and
 /// perfect-comm trials.
