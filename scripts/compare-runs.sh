@@ -6,7 +6,8 @@
 # with the paired per-seed differences (head − base; negative = the working tree is faster).
 #
 # Usage: bash scripts/compare-runs.sh [BASE_REV] [OUT_DIR] [-- RUN ARGS…]
-#   default RUN ARGS: --map maze,tunnels,tunnels_modified,urban --seeds 20 --log none
+#   default RUN ARGS: --map maze,tunnels,tunnels_modified,urban --strategy mace,rendezvous,opportunistic --seeds 20 --log none
+#   (the paper's three by name, which every build knows; add perfect-comm,no-comm for the bounds)
 # Examples:
 #   bash scripts/compare-runs.sh main runs/identity            # a refactor changes nothing
 #   bash scripts/compare-runs.sh main runs/fix -- --map maze,tunnels,tunnels_modified,urban \
@@ -26,7 +27,7 @@ if [ $# -gt 0 ] && [ "$1" = "--" ]; then shift; fi
 if [ $# -gt 0 ]; then
   run_args=("$@")
 else
-  run_args=(--map maze,tunnels,tunnels_modified,urban --seeds 20 --log none)
+  run_args=(--map maze,tunnels,tunnels_modified,urban --strategy mace,rendezvous,opportunistic --seeds 20 --log none)
 fi
 mkdir -p "$out"
 out=$(cd "$out" && pwd)

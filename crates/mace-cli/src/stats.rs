@@ -333,7 +333,8 @@ pub fn fmt_pct_interval((lo, hi): (f64, f64)) -> String {
 
 /// A captured share in whole percent (`34%`, `-12%`), or `-` for one not given.
 pub fn fmt_share(v: f64) -> String {
-    if v.is_finite() { format!("{:.0}%", 100.0 * v) } else { "-".to_string() }
+    // `+ 0.0` turns a share that rounds to −0 into 0.
+    if v.is_finite() { format!("{:.0}%", (100.0 * v).round() + 0.0) } else { "-".to_string() }
 }
 
 /// A captured share's interval (`[12%, 55%]`), or `-`.

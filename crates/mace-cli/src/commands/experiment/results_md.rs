@@ -260,7 +260,9 @@ pub(super) fn results_markdown(inp: &ReportInputs<'_>) -> String {
         md,
         "**Protocol** (paper Sec. V-A{}): the four shipped maps, {} robots, {} m LiDAR, \
          line-of-sight communication ({}), seeds {seeds} ({} per map and strategy, each seed the same start \
-         for every strategy), stop at {:.0} % shared coverage, every strategy. Parameters per map are \
+         for every strategy), stop at {:.0} % shared coverage; the paper's three strategies and two \
+         reference conditions, perfect and no communication (see *What communication is worth*). \
+         Parameters per map are \
          [`configs/<map>.yaml`](../configs/), shared by all strategies; they were tuned on seeds {}–{} only, \
          disjoint from the reported seeds (see *Tuning* below). Every one of the {} trials {}.\n",
         if manifest.seeds == PAPER_SEEDS {
@@ -718,7 +720,7 @@ fn coverage_section(md: &mut String, inp: &ReportInputs<'_>) {
         let _ = writeln!(
             md,
             "\n(\"Leads\" and \"trails\": share of the steps up to the shortest mean curve at which Rendezvous's \
-             mean is above, respectively below, every other strategy's.)"
+             mean is above, respectively below, both other strategies' of the paper's three.)"
         );
     }
     let _ = writeln!(md);
