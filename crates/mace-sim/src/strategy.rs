@@ -124,12 +124,16 @@ impl Strategy {
     /// Reference condition: default exploration, linked at the start only.
     pub const NoComm: Strategy = Strategy(4);
 
-    /// The paper's three strategies, in report order (what `--strategy all` runs).
+    /// The paper's three strategies, in report order (what `--strategy paper` runs).
     pub const ALL: [Strategy; 3] = [Strategy::Mace, Strategy::Rendezvous, Strategy::Opportunistic];
 
     /// The two reference conditions that bound what communication is worth on a map,
     /// perfect communication and none, in report order.
     pub const BOUNDS: [Strategy; 2] = [Strategy::PerfectComm, Strategy::NoComm];
+
+    /// Names the command line gives to sets of strategies (`mace run --strategy`), which no
+    /// strategy may take.
+    pub const SET_NAMES: [&'static str; 3] = ["all", "paper", "bounds"];
 
     /// Every registered strategy, in registry order: the built-in ones, then those
     /// registered at run time.
@@ -163,7 +167,7 @@ impl Strategy {
                 .name
                 .bytes()
                 .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_');
-        if !valid || info.name == "all" {
+        if !valid || Strategy::SET_NAMES.contains(&info.name) {
             return Err(RegisterError::BadName(info.name.to_string()));
         }
         let mut list = EXTRA.write().unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -248,8 +252,11 @@ pub enum RegisterError {
     /// Another registered strategy has this name.
     #[error("a strategy named `{0}` is already registered")]
     Taken(String),
-    /// The name is empty, `all`, or not lower-case letters, digits, `-` and `_`.
-    #[error("`{0}` is not a strategy name (lower-case letters, digits, `-`, `_`; not `all`)")]
+    /// The name is empty, a set name (`all`, `paper`, `bounds`), or not lower-case letters,
+    /// digits, `-` and `_`.
+    #[error(
+        "`{0}` is not a strategy name (lower-case letters, digits, `-`, `_`; not `all`, `paper` or `bounds`)"
+    )]
     BadName(String),
 }
 
@@ -336,6 +343,13 @@ mod tests {
             records_windows: false,
             build,
         };
+        static SET: StrategyInfo = StrategyInfo {
+            name: "paper",
+            label: "x",
+            description: "x",
+            records_windows: false,
+            build,
+        };
         static OK: StrategyInfo = StrategyInfo {
             name: "unit-test-idle",
             label: "Idle",
@@ -345,6 +359,10 @@ mod tests {
         };
         assert_eq!(Strategy::register(&TAKEN), Err(RegisterError::Taken("mace".into())));
         assert!(matches!(Strategy::register(&BAD), Err(RegisterError::BadName(_))));
+        assert!(
+            matches!(Strategy::register(&SET), Err(RegisterError::BadName(_))),
+            "a set name of `--strategy` is no strategy name"
+        );
         let s = Strategy::register(&OK).unwrap();
         assert_eq!(Strategy::register(&OK), Ok(s), "registering again is harmless");
         assert_eq!(s.label(), "Idle");

@@ -214,8 +214,11 @@ pub const DEFAULT_STRATEGIES: [Strategy; 5] = [
 ];
 
 /// The named sets `--strategy` takes beside strategy names.
-const STRATEGY_SETS: [(&str, &[Strategy]); 3] =
-    [("all", &DEFAULT_STRATEGIES), ("paper", &Strategy::ALL), ("bounds", &Strategy::BOUNDS)];
+const STRATEGY_SETS: [(&str, &[Strategy]); 3] = [
+    (Strategy::SET_NAMES[0], &DEFAULT_STRATEGIES),
+    (Strategy::SET_NAMES[1], &Strategy::ALL),
+    (Strategy::SET_NAMES[2], &Strategy::BOUNDS),
+];
 
 /// Parses `--strategy`: a comma-separated list of registered names and named sets (`all`:
 /// [`DEFAULT_STRATEGIES`]; `paper`: the paper's three, [`Strategy::ALL`]; `bounds`:
