@@ -27,6 +27,10 @@ pub enum TargetKind {
     },
     /// The Rendezvous meeting point.
     Meeting,
+    /// A cell that a strategy defined outside this crate chose and that is not a frontier
+    /// (a Python strategy's waypoint): followed until reached, counted neither as
+    /// exploration nor as travel for communication.
+    Point,
 }
 
 impl TargetKind {

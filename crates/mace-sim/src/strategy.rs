@@ -23,7 +23,7 @@ use mace_core::grid::GridGeometry;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
 use std::str::FromStr;
-use std::sync::RwLock;
+use std::sync::{Arc, RwLock};
 
 /// What a strategy does at each phase of a step ([`crate::Trial::step`] lists the phases).
 /// Every hook has a default, so a strategy implements only the ones it changes; with none at
@@ -97,12 +97,44 @@ pub struct StrategyInfo {
     pub build: fn(config: &SimConfig, geometry: &GridGeometry) -> Box<dyn StrategyHooks>,
 }
 
-/// Strategies registered at run time with [`Strategy::register`], after the built-in ones.
-static EXTRA: RwLock<Vec<&'static StrategyInfo>> = RwLock::new(Vec::new());
+/// How a strategy registered with [`Strategy::register_dynamic`] builds its hooks: a
+/// closure, which may hold state of its own (a Python object, for the Python package).
+pub type DynamicBuild =
+    Arc<dyn Fn(&SimConfig, &GridGeometry) -> Box<dyn StrategyHooks> + Send + Sync>;
 
-fn extra() -> std::sync::RwLockReadGuard<'static, Vec<&'static StrategyInfo>> {
+/// A strategy registered at run time: its entry, and for one registered with
+/// [`Strategy::register_dynamic`] the closure that builds its hooks (replaceable).
+struct Extra {
+    info: &'static StrategyInfo,
+    dynamic: Option<DynamicBuild>,
+}
+
+/// Strategies registered at run time, after the built-in ones.
+static EXTRA: RwLock<Vec<Extra>> = RwLock::new(Vec::new());
+
+fn extra() -> std::sync::RwLockReadGuard<'static, Vec<Extra>> {
     // The list only grows by whole entries, so a panic elsewhere cannot leave it torn.
     EXTRA.read().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+fn extra_mut() -> std::sync::RwLockWriteGuard<'static, Vec<Extra>> {
+    EXTRA.write().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// The `build` of a dynamic strategy's entry: never called, [`Strategy::build`] calls the
+/// registered closure instead.
+fn built_by_closure(_: &SimConfig, _: &GridGeometry) -> Box<dyn StrategyHooks> {
+    panic!("a strategy registered with Strategy::register_dynamic is built by Strategy::build")
+}
+
+/// Whether `name` may name a strategy: a lower-case word (`[a-z0-9_-]+`, as used in file
+/// names and on the command line) that is not a set name.
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_')
+        && !Strategy::SET_NAMES.contains(&name)
 }
 
 /// A strategy: a handle on a registered [`StrategyInfo`]. `Copy`, compared and ordered by
@@ -149,7 +181,7 @@ impl Strategy {
         let found = builtin.iter().position(|i| i.name.eq_ignore_ascii_case(name)).or_else(|| {
             extra()
                 .iter()
-                .position(|i| i.name.eq_ignore_ascii_case(name))
+                .position(|e| e.info.name.eq_ignore_ascii_case(name))
                 .map(|k| builtin.len() + k)
         });
         found.map(|k| Strategy(k as u16))
@@ -162,23 +194,66 @@ impl Strategy {
     /// When another strategy already has the name, or the name is not a lower-case word
     /// (`[a-z0-9_-]+`, as used in file names and on the command line).
     pub fn register(info: &'static StrategyInfo) -> Result<Strategy, RegisterError> {
-        let valid = !info.name.is_empty()
-            && info
-                .name
-                .bytes()
-                .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_');
-        if !valid || Strategy::SET_NAMES.contains(&info.name) {
+        if !valid_name(info.name) {
             return Err(RegisterError::BadName(info.name.to_string()));
         }
-        let mut list = EXTRA.write().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut list = extra_mut();
         let builtin = crate::strategies::BUILTIN;
-        if let Some(k) = list.iter().position(|i| std::ptr::eq(*i, info)) {
+        if let Some(k) = list.iter().position(|e| std::ptr::eq(e.info, info)) {
             return Ok(Strategy((builtin.len() + k) as u16));
         }
-        if builtin.iter().chain(list.iter()).any(|i| i.name == info.name) {
+        if builtin
+            .iter()
+            .map(|i| i.name)
+            .chain(list.iter().map(|e| e.info.name))
+            .any(|n| n == info.name)
+        {
             return Err(RegisterError::Taken(info.name.to_string()));
         }
-        list.push(info);
+        list.push(Extra { info, dynamic: None });
+        Ok(Strategy((builtin.len() + list.len() - 1) as u16))
+    }
+
+    /// Registers a strategy whose hooks a closure builds (one that holds state, such as a
+    /// Python object) and returns its handle. Registering the same name again this way
+    /// replaces the closure (the label and description stay the first ones) and returns the
+    /// same handle, so a program may redefine its strategy; trials built afterwards use the
+    /// new closure.
+    ///
+    /// # Errors
+    /// As [`Strategy::register`]: a bad name, or a name taken by a built-in strategy or by
+    /// one registered with [`Strategy::register`].
+    pub fn register_dynamic(
+        name: &str,
+        label: &str,
+        description: &str,
+        build: DynamicBuild,
+    ) -> Result<Strategy, RegisterError> {
+        if !valid_name(name) {
+            return Err(RegisterError::BadName(name.to_string()));
+        }
+        let builtin = crate::strategies::BUILTIN;
+        if builtin.iter().any(|i| i.name == name) {
+            return Err(RegisterError::Taken(name.to_string()));
+        }
+        let mut list = extra_mut();
+        if let Some(k) = list.iter().position(|e| e.info.name == name) {
+            let entry = &mut list[k];
+            if entry.dynamic.is_none() {
+                return Err(RegisterError::Taken(name.to_string()));
+            }
+            entry.dynamic = Some(build);
+            return Ok(Strategy((builtin.len() + k) as u16));
+        }
+        // One entry per name for the life of the process (handles are never invalidated).
+        let info: &'static StrategyInfo = Box::leak(Box::new(StrategyInfo {
+            name: Box::leak(name.to_string().into_boxed_str()),
+            label: Box::leak(label.to_string().into_boxed_str()),
+            description: Box::leak(description.to_string().into_boxed_str()),
+            records_windows: false,
+            build: built_by_closure,
+        }));
+        list.push(Extra { info, dynamic: Some(build) });
         Ok(Strategy((builtin.len() + list.len() - 1) as u16))
     }
 
@@ -189,7 +264,7 @@ impl Strategy {
         match builtin.get(k) {
             Some(info) => info,
             // Handles are only made for registered entries, and entries are never removed.
-            None => extra()[k - builtin.len()],
+            None => extra()[k - builtin.len()].info,
         }
     }
 
@@ -215,6 +290,14 @@ impl Strategy {
 
     /// The hooks of one trial of this strategy.
     pub fn build(self, config: &SimConfig, geometry: &GridGeometry) -> Box<dyn StrategyHooks> {
+        let builtin = crate::strategies::BUILTIN;
+        let k = usize::from(self.0);
+        if k >= builtin.len() {
+            let dynamic = extra()[k - builtin.len()].dynamic.clone();
+            if let Some(build) = dynamic {
+                return build(config, geometry);
+            }
+        }
         (self.info().build)(config, geometry)
     }
 }
@@ -369,5 +452,37 @@ mod tests {
         assert_eq!("unit-test-idle".parse::<Strategy>(), Ok(s));
         assert!(s > Strategy::Opportunistic);
         assert!(Strategy::registered().contains(&s));
+    }
+
+    #[test]
+    fn a_dynamic_strategy_is_built_by_its_latest_closure() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static BUILT: AtomicUsize = AtomicUsize::new(0);
+        struct Idle;
+        impl StrategyHooks for Idle {}
+        let count = |add: usize| -> DynamicBuild {
+            Arc::new(move |_, _| {
+                BUILT.fetch_add(add, Ordering::SeqCst);
+                Box::new(Idle)
+            })
+        };
+        let s = Strategy::register_dynamic("unit-test-dynamic", "Dyn", "x", count(1)).unwrap();
+        assert_eq!(s.name(), "unit-test-dynamic");
+        assert_eq!(s.label(), "Dyn");
+        let geom = GridGeometry::new(4, 4, 1.0, [0.0, 0.0]).unwrap();
+        let _ = s.build(&SimConfig::default(), &geom);
+        assert_eq!(BUILT.load(Ordering::SeqCst), 1);
+        let again = Strategy::register_dynamic("unit-test-dynamic", "Other", "y", count(10));
+        assert_eq!(again, Ok(s), "the same name keeps its handle");
+        let _ = s.build(&SimConfig::default(), &geom);
+        assert_eq!(BUILT.load(Ordering::SeqCst), 11, "the new closure builds");
+        assert_eq!(
+            Strategy::register_dynamic("mace", "x", "x", count(0)),
+            Err(RegisterError::Taken("mace".into()))
+        );
+        assert!(matches!(
+            Strategy::register_dynamic("all", "x", "x", count(0)),
+            Err(RegisterError::BadName(_))
+        ));
     }
 }

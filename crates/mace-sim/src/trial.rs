@@ -95,6 +95,23 @@ impl<'a> Trial<'a> {
         seed: u64,
     ) -> Result<Self, SimError> {
         cfg.validate()?;
+        let hooks = strategy.build(cfg, truth.geometry());
+        Self::with_hooks(map_name, truth, start, cfg, strategy, seed, hooks)
+    }
+
+    /// [`Trial::new`] with hooks made by the caller rather than by `strategy`'s registry
+    /// entry (which still names the trial in its result): for a program that drives the
+    /// hooks from outside, such as an environment whose agents choose the targets.
+    pub fn with_hooks(
+        map_name: &str,
+        truth: &'a TruthGrid,
+        start: Cell,
+        cfg: &'a SimConfig,
+        strategy: Strategy,
+        seed: u64,
+        hooks: Box<dyn StrategyHooks>,
+    ) -> Result<Self, SimError> {
+        cfg.validate()?;
         if !truth.is_free(start) {
             return Err(SimError::NoFreeCell);
         }
@@ -107,7 +124,7 @@ impl<'a> Trial<'a> {
         let mut trial = Trial {
             truth,
             strategy,
-            hooks: strategy.build(cfg, &geom),
+            hooks,
             map_name: map_name.to_string(),
             seed,
             start,
@@ -170,9 +187,27 @@ impl<'a> Trial<'a> {
         &self.comm
     }
 
+    /// Whether shared coverage has reached the target.
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
     /// Whether the trial has ended (coverage target reached or `max_steps` taken).
     pub fn is_over(&self) -> bool {
         self.finished || self.t >= self.p.cfg.max_steps
+    }
+
+    /// Robot `i`'s frontier cells (each group's representative) with their `U_front`, into
+    /// `out`, highest first (ties by cell index), unreachable ones left out: what default
+    /// exploration would choose from now ([`TrialView::rank_frontiers`], with its region
+    /// update when due).
+    pub fn rank_frontiers(&mut self, i: usize, out: &mut Vec<(Cell, f64)>) {
+        out.clear();
+        let (_, mut view) = self.split();
+        let geom = view.geometry();
+        let (groups, u) = view.rank_frontiers(i);
+        out.extend(groups.iter().zip(u).filter(|(_, u)| u.is_finite()).map(|(f, &u)| (f.rep, u)));
+        out.sort_by(|a, b| b.1.total_cmp(&a.1).then(geom.idx(a.0).cmp(&geom.idx(b.0))));
     }
 
     /// Runs the trial to its end and returns the result.
@@ -422,7 +457,10 @@ impl<'a> Trial<'a> {
             self.activity[i] = Activity { wait: r.wait, target: r.target, new_cells: 0 };
             if r.wait.is_some() {
                 self.comm.wait_steps += 1;
-            } else if r.target.is_some_and(|x| !matches!(x.kind, TargetKind::Frontier)) {
+            } else if r
+                .target
+                .is_some_and(|x| !matches!(x.kind, TargetKind::Frontier | TargetKind::Point))
+            {
                 self.comm.comm_travel_steps += 1;
             }
             if r.wait.is_some() || r.target.is_none() {

@@ -15,7 +15,9 @@ use crate::observer::Event;
 use crate::params::Params;
 use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::workspace::Workspace;
+use mace_core::frontier::Frontier;
 use mace_core::grid::{Belief, Cell, GridGeometry};
+use mace_core::plans::Plan;
 
 /// A target with its path, ready to be followed: made only by [`TrialView`]'s planning
 /// methods (and this crate's strategies), so a target always comes with the path the view
@@ -160,5 +162,29 @@ impl TrialView<'_, '_> {
     pub fn distance_cells(&mut self, i: usize, cell: Cell) -> f64 {
         explore::compute_robot_field(&self.robots[i], self.ws);
         self.ws.robot_field.cells_at(cell)
+    }
+
+    /// Robot `i`'s frontier groups and their `U_front`, as default exploration prepares them
+    /// before it picks the highest (including the individual region update when it is due,
+    /// as default exploration would make it): groups, then utilities, index for index; an
+    /// unreachable group's utility is not finite. Both are empty when the robot knows no
+    /// frontier.
+    pub fn rank_frontiers(&mut self, i: usize) -> (&[Frontier], &[f64]) {
+        if explore::prepare(&mut self.robots[i], self.p, self.ws, self.t) {
+            (&self.ws.frontiers, &self.ws.u)
+        } else {
+            (&[], &[])
+        }
+    }
+
+    /// A route for robot `i` to frontier cell `cell`, recorded as its plan (the frontier it
+    /// claims, which teammates see at the next exchange) as default exploration records
+    /// its own choice; `None` when it knows no way there.
+    pub fn frontier_route(&mut self, i: usize, cell: Cell) -> Option<Route> {
+        let route = self.route_to(i, cell, TargetKind::Frontier)?;
+        let r = &mut self.robots[i];
+        let region = r.plans.get(i).and_then(|pl| pl.region);
+        r.plans.set(i, Plan { stamp: self.t, region, frontier: Some(cell) });
+        Some(route)
     }
 }

@@ -159,7 +159,8 @@ impl TrialRow {
         }
     }
 
-    fn to_record(&self) -> Vec<String> {
+    /// The row's fields as `summary.csv` writes them, in [`SUMMARY_HEADER`] order.
+    pub fn to_record(&self) -> Vec<String> {
         let c = &self.comm;
         let distance: Vec<String> = self.distance_m.iter().map(f64::to_string).collect();
         vec![

@@ -339,7 +339,7 @@ fn default_out(names: &[String], shard: Option<Shard>) -> PathBuf {
 ///
 /// # Errors
 /// Bad input for an unloadable map, two maps of one name, or a map with no free cell.
-fn load_maps(
+pub fn load_maps(
     specs: &[String],
     config_of: impl Fn(&mapload::LoadedMap) -> anyhow::Result<configload::Resolved>,
 ) -> anyhow::Result<Vec<PlanMap>> {
@@ -441,8 +441,9 @@ fn resample(loaded: &mut mapload::LoadedMap, cell_size_m: f64) -> anyhow::Result
     Ok(())
 }
 
-/// A fresh run: the plan from the arguments and a new directory holding its `run.yaml`.
-fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
+/// A fresh run: the plan from the arguments and a new directory holding its `run.yaml`,
+/// which records `command` as the command that made it.
+fn start_fresh(args: &Args, command: String) -> anyhow::Result<(RunPlan, PathBuf)> {
     if args.map.is_empty() {
         return Err(bad_input("--map is required (or --resume --out DIR to complete a run)"));
     }
@@ -464,7 +465,7 @@ fn start_fresh(args: &Args) -> anyhow::Result<(RunPlan, PathBuf)> {
     let dir = args.out.clone().unwrap_or_else(|| default_out(&plan.map_names(), shard));
     check_out_is_free(&dir, OutHint::Resume)?;
     std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-    let manifest = plan.manifest(command_line());
+    let manifest = plan.manifest(command);
     csv_out::write_text_atomically(&dir.join(MANIFEST_FILE), &manifest.to_yaml())?;
     Ok((plan, dir))
 }
@@ -576,23 +577,45 @@ fn run_trial(
     Ok(TrialRecord::from_result(&result))
 }
 
-/// Runs `mace run`.
+/// How [`run_with`] was called: what `run.yaml` records as the command, and whether the
+/// run handles Ctrl-C and SIGTERM itself.
+#[derive(Debug, Clone)]
+pub struct Caller {
+    /// The command `run.yaml` records (`mace run …` as typed, or its equivalent).
+    pub command: String,
+    /// Install the interruption handler: the binary does (an interrupted run reports what
+    /// it kept and exits 130); a host process with signal handling of its own, such as the
+    /// Python interpreter, does not.
+    pub handle_interrupts: bool,
+}
+
+/// Runs `mace run` from the command line.
+///
+/// # Errors
+/// As [`run_with`].
+pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
+    run_with(args, out, &Caller { command: command_line(), handle_interrupts: true })
+}
+
+/// Runs `mace run` with `args`, the finish tables written to `out`, progress to stderr.
 ///
 /// # Errors
 /// Bad input (exit 2) for wrong arguments, maps, configs or `--out`; internal failure when
 /// a file cannot be written or a trial fails (the finished trials stay in `summary.csv`,
 /// and `--resume` completes the run).
-pub fn run(args: &Args, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
+pub fn run_with(args: &Args, out: &mut dyn Write, caller: &Caller) -> anyhow::Result<ExitCode> {
     let threads = match args.threads {
         Some(0) => return Err(bad_input("--threads must be at least 1")),
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    progress::interrupt::install();
+    if caller.handle_interrupts {
+        progress::interrupt::install();
+    }
     let (plan, dir, done) = if args.resume {
         resume::prepare(args)?
     } else {
-        let (plan, dir) = start_fresh(args)?;
+        let (plan, dir) = start_fresh(args, caller.command.clone())?;
         (plan, dir, BTreeMap::new())
     };
     for m in &plan.maps {
