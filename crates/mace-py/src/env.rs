@@ -112,8 +112,12 @@ struct EnvState {
     n: usize,
     cell: Option<TrialCell>,
     orders: Orders,
-    /// Per robot, its candidates (cell, `U_front`), best first, at most `k`.
+    /// Steps between two rankings of a robot's candidates (sooner when it has no target).
+    refresh: u64,
+    /// Per robot, its candidates (cell, `U_front`), best first, at most `k`, and the step
+    /// they were ranked at.
     candidates: Vec<Vec<(Cell, f64)>>,
+    ranked_at: Vec<u64>,
     /// `[i * n + j]`: where robot `i` last heard robot `j`, and when.
     last_known: Vec<Cell>,
     last_heard: Vec<u64>,
@@ -133,8 +137,10 @@ impl EnvState {
         let n = self.n;
         let cell = self.cell.as_mut().expect("reset before use");
         let k = self.k;
-        let (candidates, scratch, last_known, last_heard, coverage) = (
+        let refresh = self.refresh;
+        let (candidates, ranked_at, scratch, last_known, last_heard, coverage) = (
             &mut self.candidates,
+            &mut self.ranked_at,
             &mut self.scratch,
             &mut self.last_known,
             &mut self.last_heard,
@@ -155,9 +161,19 @@ impl EnvState {
                 }
             }
             for (i, out) in candidates.iter_mut().enumerate() {
-                trial.rank_frontiers(i, scratch);
-                out.clear();
-                out.extend(scratch.iter().take(k).copied());
+                let due =
+                    t >= ranked_at[i] + refresh || t == 0 || trial.robots()[i].target.is_none();
+                if due {
+                    trial.rank_frontiers(i, scratch);
+                    out.clear();
+                    out.extend(scratch.iter().take(k).copied());
+                    ranked_at[i] = t;
+                } else {
+                    // Between rankings, a candidate that stopped being a frontier goes.
+                    let r = &trial.robots()[i];
+                    let g = *r.belief.geometry();
+                    out.retain(|&(c, _)| r.frontiers.is_frontier(g.idx(c)));
+                }
             }
             coverage.clear();
             coverage.push(trial.coverage().global());
@@ -202,6 +218,7 @@ impl EnvState {
         let start = self.trial().robots()[0].pos;
         self.last_known = vec![start; n * n];
         self.last_heard = vec![0; n * n];
+        self.ranked_at = vec![0; n];
         self.observe();
         Ok(())
     }
@@ -230,9 +247,11 @@ impl EnvCore {
     /// An environment on `map` (a shipped name or a file) with the config `mace run
     /// --config config --set …` gives it, `team_size` robots, links by `comm` (`model`:
     /// the config's communication model; `perfect`; `none`), `candidates` targets per
-    /// action and a `crop` x `crop` belief window. Call `reset` before stepping.
+    /// action, ranked anew every `refresh` steps (and whenever a robot has no target; in
+    /// between, candidates that stopped being frontier cells are dropped), and a `crop` x
+    /// `crop` belief window. Call `reset` before stepping.
     #[new]
-    #[pyo3(signature = (map, team_size, comm="model", config=None, set=Vec::new(), candidates=8, crop=32))]
+    #[pyo3(signature = (map, team_size, comm="model", config=None, set=Vec::new(), candidates=8, crop=32, refresh=5))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -243,6 +262,7 @@ impl EnvCore {
         mut set: Vec<String>,
         candidates: usize,
         crop: usize,
+        refresh: u64,
     ) -> PyResult<Self> {
         let rule = match comm {
             "model" => LinkRule::Model,
@@ -255,8 +275,8 @@ impl EnvCore {
                 ));
             }
         };
-        if candidates == 0 || crop == 0 {
-            return Err(crate::bad_input(py, "candidates and crop must be at least 1"));
+        if candidates == 0 || crop == 0 || refresh == 0 {
+            return Err(crate::bad_input(py, "candidates, crop and refresh must be at least 1"));
         }
         set.push(format!("team_size={team_size}"));
         let map = plan_map(py, map, config, set)?;
@@ -270,7 +290,9 @@ impl EnvCore {
                 n,
                 cell: None,
                 orders: Arc::new(Mutex::new(vec![Order::Keep; n])),
+                refresh,
                 candidates: vec![Vec::new(); n],
+                ranked_at: vec![0; n],
                 last_known: Vec::new(),
                 last_heard: Vec::new(),
                 coverage: Vec::new(),

@@ -242,7 +242,8 @@ impl StrategyHooks for PyHooks {
                 groups.iter().zip(u).filter(|(_, u)| u.is_finite()).map(|(f, &u)| (f.rep, u)),
             );
         }
-        ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(geom.idx(a.0).cmp(&geom.idx(b.0))));
+        // Stable: equal utilities keep the frontier order, as default exploration's argmax.
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
         let snapshot = PyView::snapshot(view, robot, ranked.clone());
         self.ranked = ranked;
         let cell = Python::attach(|py| {

@@ -119,6 +119,26 @@ fn drop_far_small_groups(p: &Params<'_>, ws: &mut Workspace, cut: Option<f64>) {
 /// individual region update when due, and `U_front` (`ws.u`) and its distance-free part
 /// (`ws.u_no_d`). Returns `false` when the robot has no frontier at all.
 pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: u64) -> bool {
+    prepare_terms(robot, p, ws, t, true)
+}
+
+/// [`prepare`] without changing the robot's plan: no individual region update (the
+/// alignment term uses the region it holds) and no record of the frontiers seen. For a
+/// ranking outside the planning phase, which must not change what the robot does. (The
+/// caches it fills, gains and distance fields, return what a fresh computation would.)
+pub(crate) fn rank(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: u64) -> bool {
+    prepare_terms(robot, p, ws, t, false)
+}
+
+/// [`prepare`], with the region update and the record of the frontiers seen only when
+/// `plan` is set.
+fn prepare_terms(
+    robot: &mut Robot,
+    p: &Params<'_>,
+    ws: &mut Workspace,
+    t: u64,
+    plan: bool,
+) -> bool {
     // Every group, small ones included: which small ones count depends on how far they are.
     collect_frontiers_min(robot, p, ws, t, 1);
     if ws.frontiers.is_empty() {
@@ -137,16 +157,19 @@ pub(crate) fn prepare(robot: &mut Robot, p: &Params<'_>, ws: &mut Workspace, t: 
     }
     drop_far_small_groups(p, ws, cut);
     compute_gains(robot, ws);
-    robot.last_frontiers.clone_from(&ws.frontiers);
+    if plan {
+        robot.last_frontiers.clone_from(&ws.frontiers);
+    }
 
     // Individual region update (Algorithm 1, lines 25-27; S = {i}) when the robot has no
     // region or its region has no frontier within d_f of it.
     let own = robot.plans.get(robot.id).copied();
     let region = own.and_then(|pl| pl.region);
-    let region_done = region.is_none_or(|q| {
-        let r2 = p.region_done_cells * p.region_done_cells;
-        !ws.frontiers.iter().any(|f| (f.rep.dist2_cells(q) as f64) <= r2)
-    });
+    let region_done = plan
+        && region.is_none_or(|q| {
+            let r2 = p.region_done_cells * p.region_done_cells;
+            !ws.frontiers.iter().any(|f| (f.rep.dist2_cells(q) as f64) <= r2)
+        });
     let region = if region_done {
         merge_frontier_regions(
             &ws.frontiers,

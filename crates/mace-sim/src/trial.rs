@@ -197,17 +197,26 @@ impl<'a> Trial<'a> {
         self.finished || self.t >= self.p.cfg.max_steps
     }
 
-    /// Robot `i`'s frontier cells (each group's representative) with their `U_front`, into
-    /// `out`, highest first (ties by cell index), unreachable ones left out: what default
-    /// exploration would choose from now ([`TrialView::rank_frontiers`], with its region
-    /// update when due).
+    /// Robot `i`'s reachable frontier cells (each group's representative) with their
+    /// `U_front`, into `out`, highest first (ties in the order default exploration breaks
+    /// them), as default exploration would rank them now with the region the robot holds.
+    /// Looking changes nothing: no region update, no plan, so a trial that is ranked at
+    /// every step runs exactly as one that is not.
     pub fn rank_frontiers(&mut self, i: usize, out: &mut Vec<(Cell, f64)>) {
         out.clear();
-        let (_, mut view) = self.split();
-        let geom = view.geometry();
-        let (groups, u) = view.rank_frontiers(i);
-        out.extend(groups.iter().zip(u).filter(|(_, u)| u.is_finite()).map(|(f, &u)| (f.rep, u)));
-        out.sort_by(|a, b| b.1.total_cmp(&a.1).then(geom.idx(a.0).cmp(&geom.idx(b.0))));
+        let t = self.t;
+        if crate::explore::rank(&mut self.robots[i], &self.p, &mut self.ws, t) {
+            let ws = &self.ws;
+            out.extend(
+                ws.frontiers
+                    .iter()
+                    .zip(&ws.u)
+                    .filter(|(_, u)| u.is_finite())
+                    .map(|(f, &u)| (f.rep, u)),
+            );
+            // Stable: equal utilities keep the frontier order, as `argmax` takes the first.
+            out.sort_by(|a, b| b.1.total_cmp(&a.1));
+        }
     }
 
     /// Runs the trial to its end and returns the result.

@@ -26,7 +26,10 @@ Observation of agent ``robot_i`` (a ``gymnasium.spaces.Dict``), with ``N`` robot
 * ``last_heard`` (N,) float32: steps since it heard each robot;
 * ``links`` (N,) int8: 1 for each robot it is in communication with now;
 * ``candidates`` (K, 3) float32: each candidate's ``(dx, dy, U_front)``, zero rows past
-  the last;
+  the last. Ranking every frontier costs a distance field and the information gains, so a
+  robot's candidates are ranked anew every ``refresh`` steps (default 5) and whenever it
+  has no target; in between, the offsets follow the robot and candidates that stopped
+  being frontier cells are dropped (``refresh=1`` ranks at every step);
 * ``action_mask`` (K + 2,) int8: the actions that do something now;
 * ``step`` (1,) int64: the step count.
 
@@ -64,7 +67,8 @@ class ExplorationEnv(ParallelEnv):
     model, line of sight by default), ``"perfect"`` (always linked) or ``"none"`` (linked
     only at the start); ``config``/``set``: laid over the map's own config as in
     ``mace run``; ``candidates``: frontier candidates per action; ``crop``: side of the
-    belief window; ``reward``: ``"shared"``, ``"global"`` or ``"own"``.
+    belief window; ``refresh``: steps between two rankings of a robot's candidates (see the
+    module documentation); ``reward``: ``"shared"``, ``"global"`` or ``"own"``.
     """
 
     metadata = {"name": "mace_exploration_v0", "render_modes": ["rgb_array"]}
@@ -79,6 +83,7 @@ class ExplorationEnv(ParallelEnv):
         set: Any = None,
         candidates: int = 8,
         crop: int = 32,
+        refresh: int = 5,
         reward: str = "shared",
         render_mode: str | None = None,
     ) -> None:
@@ -98,6 +103,7 @@ class ExplorationEnv(ParallelEnv):
             set=_sets(set),
             candidates=_whole("candidates", candidates, 1),
             crop=_whole("crop", crop, 1),
+            refresh=_whole("refresh", refresh, 1),
         )
         self._next_seed = _whole("seed", seed)
         self.reward_kind = reward
