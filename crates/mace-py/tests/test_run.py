@@ -74,7 +74,14 @@ def test_bad_input_raises_the_cli_message(mace_bin, tmp_path, kwargs, argv):
     full = ["--map", "maze", "--seeds", "1", "--out", str(tmp_path / "x"), *argv]
     if "--map" in argv:
         full = full[2:]
-    assert str(raised.value) == cli_error(mace_bin, *full)
+    expected = cli_error(mace_bin, *full)
+    got = str(raised.value)
+    if "registered: " in expected:
+        # Strategies registered from Python in this process (other tests) follow the
+        # command line's list.
+        assert got.startswith(expected.removesuffix(")"))
+    else:
+        assert got == expected
 
 
 def test_bad_file_raises_the_cli_message(mace_bin, tmp_path):
