@@ -1,8 +1,9 @@
 //! Criterion benches of the kernels that dominate a trial on a fine map: the ROS map
 //! `../shared/maps/ros/depot.yaml` (604 x 307 cells of 0.05 m), with the ranges of the
 //! defaults scaled for it (`SimConfig::scaled_for`): the LiDAR sensor (200 m, the whole map)
-//! into an empty belief, the information-gain ray cast (12 m = 240 cells) at 16 frontier-like
-//! cells of a half-known belief, the robot's distance field over every believed-free cell,
+//! into an empty belief, the information-gain ray cast (the scaled 5.75 m = 115 cells) at 16
+//! frontier-like cells of a half-known belief (cell by cell, and from the belief's bit planes
+//! as the gain cache casts it), the robot's distance field over every believed-free cell,
 //! frontier grouping on the half-known belief, and, for comparison, the same map resampled
 //! to 0.1 m (`mace_core::resample::coarsen`, what `--cell-size 0.1` runs).
 //!
@@ -12,6 +13,7 @@
 //! Run: `cargo bench -p mace-benches --bench fine` (about a minute).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use mace_core::belief_bits::BeliefBits;
 use mace_core::distance_field::DistanceField;
 use mace_core::formats::ros;
 use mace_core::frontier::{FrontierParams, FrontierScratch, FrontierTracker, extract_frontiers};
@@ -122,6 +124,15 @@ fn bench_map(c: &mut Criterion, label: &str, truth: &TruthGrid, cfg: &SimConfig)
             gain_points
                 .iter()
                 .map(|&p| information_gain(&half_known, black_box(p), gain, &mut fov))
+                .sum::<u32>()
+        })
+    });
+    let half_bits = BeliefBits::from_belief(&half_known);
+    group.bench_function("information_gain_bits_half_known_x16", |b| {
+        b.iter(|| {
+            gain_points
+                .iter()
+                .map(|&p| half_bits.information_gain(black_box(p), gain, &mut fov))
                 .sum::<u32>()
         })
     });

@@ -1,7 +1,8 @@
 //! Criterion benches of the per-step kernels on the shipped `urban` map (600 x 500 cells,
 //! 1 m per cell): the LiDAR sensor (`sense`, 200 m) into an empty belief and into one that
 //! already knows the surroundings, the information-gain ray cast (60 m) on a half-known
-//! belief, the integer distance field (`DistanceField::compute`) over every free cell, for
+//! belief (cell by cell, and from the belief's bit planes as the gain cache casts it), the
+//! integer distance field (`DistanceField::compute`) over every free cell, for
 //! comparison the exact f64 Dijkstra of `paths`, and the field's incremental update
 //! (`DistanceField::add_passable`) after a LiDAR scan reveals part of the unknown half of a
 //! belief, next to recomputing that field. The map is generated in memory, so the bench
@@ -10,6 +11,7 @@
 //! Run: `cargo bench -p mace-benches --bench kernels` (about a minute).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use mace_core::belief_bits::BeliefBits;
 use mace_core::distance_field::DistanceField;
 use mace_core::grid::{Belief, BeliefGrid, Cell, Grid, TruthGrid};
 use mace_core::mapgen::generate_shipped;
@@ -178,6 +180,24 @@ fn bench_kernels(c: &mut Criterion) {
             gain_points
                 .iter()
                 .map(|&p| information_gain(&half_known, black_box(p), GAIN_RANGE_CELLS, &mut fov))
+                .sum::<u32>()
+        })
+    });
+    // The same gains from the belief's bit planes (what the gain cache ray-casts on a miss):
+    // the same scan, whole stretches of a row at a time.
+    let half_bits = BeliefBits::from_belief(&half_known);
+    assert_eq!(
+        gain_points
+            .iter()
+            .map(|&p| half_bits.information_gain(p, GAIN_RANGE_CELLS, &mut fov))
+            .sum::<u32>(),
+        total_gain
+    );
+    group.bench_function("information_gain_bits_60m_half_known_x16", |b| {
+        b.iter(|| {
+            gain_points
+                .iter()
+                .map(|&p| half_bits.information_gain(black_box(p), GAIN_RANGE_CELLS, &mut fov))
                 .sum::<u32>()
         })
     });

@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod auction;
+pub mod belief_bits;
 pub mod comm;
 pub mod connectivity;
 pub mod corridor;

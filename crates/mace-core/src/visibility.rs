@@ -181,9 +181,16 @@ pub fn for_each_visible(
 
 /// Where an octant's cells lie in the flat grid, and how far it reaches inside it.
 #[derive(Clone, Copy, Debug)]
-struct Octant {
+pub(crate) struct Octant {
     origin_idx: i64,
-    origin: Cell,
+    /// The scan's origin.
+    pub(crate) origin: Cell,
+    /// Whether the octant's rows run along the grid's y axis (its columns along x), and the
+    /// signs of the row and column steps: the cell at `(d, c)` is
+    /// `origin + (minor·c, major·d)` when `swap`, else `origin + (major·d, minor·c)`.
+    pub(crate) swap: bool,
+    pub(crate) major: i32,
+    pub(crate) minor: i32,
     /// Cell step of one row and of one column.
     major_step: (i32, i32),
     minor_step: (i32, i32),
@@ -203,7 +210,7 @@ impl Octant {
     /// The cell at octant coordinates `(d, c)`, inside the grid. When a caller does not use
     /// it, the compiler drops the arithmetic.
     #[inline]
-    fn cell(&self, d: i64, c: i64) -> Cell {
+    pub(crate) fn cell(&self, d: i64, c: i64) -> Cell {
         let (d, c) = (d as i32, c as i32);
         Cell::new(
             self.origin.x + self.major_step.0 * d + self.minor_step.0 * c,
@@ -212,7 +219,7 @@ impl Octant {
     }
 
     #[inline]
-    fn idx(&self, d: i64, c: i64) -> usize {
+    pub(crate) fn idx(&self, d: i64, c: i64) -> usize {
         debug_assert!(d <= self.major_room && c <= self.minor_room);
         (self.origin_idx + d * self.major_stride + c * self.minor_stride) as usize
     }
@@ -243,13 +250,78 @@ fn scan(
     geom: &GridGeometry,
     blocked: impl Fn(usize, Cell) -> bool,
     scratch: &mut FovScratch,
-    mut visit: impl FnMut(usize, Cell),
+    visit: impl FnMut(usize, Cell),
+) {
+    scan_with(origin, range_cells, geom, &mut PerCell { blocked, visit }, scratch);
+}
+
+/// How a scan reads the grid: which cells block, and what it does with the visible ones.
+/// [`PerCell`] asks a predicate and calls a visitor cell by cell (the public entry points);
+/// [`crate::belief_bits`] reads whole stretches of a row from bit planes. The scan itself —
+/// which columns of which row are examined and which are visible — is the same for all.
+pub(crate) trait RowReader {
+    /// The origin, which is always visible.
+    fn origin(&mut self, idx: usize, cell: Cell);
+    /// Whether the cell at octant coordinates `(d, c)`, inside the grid, blocks.
+    fn blocks(&self, oct: &Octant, d: i64, c: i64) -> bool;
+    /// Row `d`: visits the visible columns `v_lo..=v_hi` and appends the blocking columns
+    /// among the examined ones `e_lo..=e_hi` to `runs` with [`push_run`], in ascending
+    /// order. All these columns lie inside the grid, and `e_lo ≤ v_lo`, `v_hi ≤ e_hi` when
+    /// the visible stretch is not empty.
+    fn row(&mut self, oct: &Octant, d: i64, e: (i64, i64), v: (i64, i64), runs: &mut Runs);
+}
+
+/// Blocking runs of a row, `(first, last)` columns, ascending.
+pub(crate) type Runs = Vec<(i64, i64)>;
+
+/// The cell-by-cell [`RowReader`]: a predicate and a visitor on `(flat index, cell)`.
+struct PerCell<B, V> {
+    blocked: B,
+    visit: V,
+}
+
+impl<B: Fn(usize, Cell) -> bool, V: FnMut(usize, Cell)> RowReader for PerCell<B, V> {
+    #[inline]
+    fn origin(&mut self, idx: usize, cell: Cell) {
+        (self.visit)(idx, cell);
+    }
+
+    #[inline]
+    fn blocks(&self, oct: &Octant, d: i64, c: i64) -> bool {
+        (self.blocked)(oct.idx(d, c), oct.cell(d, c))
+    }
+
+    #[inline]
+    fn row(&mut self, oct: &Octant, d: i64, e: (i64, i64), v: (i64, i64), runs: &mut Runs) {
+        let (e_lo, e_hi) = e;
+        let (v_lo, v_hi) = v;
+        let mut i = oct.origin_idx + d * oct.major_stride + e_lo * oct.minor_stride;
+        for c in e_lo..e_hi + 1 {
+            let cell = oct.cell(d, c);
+            if c >= v_lo && c <= v_hi {
+                (self.visit)(i as usize, cell);
+            }
+            if (self.blocked)(i as usize, cell) {
+                push_run(runs, c, c);
+            }
+            i += oct.minor_stride;
+        }
+    }
+}
+
+/// [`scan`] with any [`RowReader`].
+pub(crate) fn scan_with(
+    origin: Cell,
+    range_cells: f64,
+    geom: &GridGeometry,
+    reader: &mut impl RowReader,
+    scratch: &mut FovScratch,
 ) {
     if !geom.contains(origin) || range_cells.is_nan() || range_cells < 0.0 {
         return;
     }
     let origin_idx = geom.idx(origin);
-    visit(origin_idx, origin);
+    reader.origin(origin_idx, origin);
     // Range on integer offsets: d² + c² ≤ r2, evaluated in f64 exactly as the definition
     // `(|a − b|² as f64) ≤ range²` does. Clamp so the arithmetic stays in i64; the clamped
     // range still covers the whole grid.
@@ -287,6 +359,9 @@ fn scan(
         let oct = Octant {
             origin_idx: origin_idx as i64,
             origin,
+            swap,
+            major,
+            minor,
             major_step,
             minor_step,
             major_stride,
@@ -296,7 +371,7 @@ fn scan(
             first_emit: i64::from(minor < 0),
             diag_emit_gap: i64::from(swap),
         };
-        scan_octant(&oct, max_row.min(major_room), (r2, rb2), &blocked, scratch, &mut visit);
+        scan_octant(&oct, max_row.min(major_room), (r2, rb2), reader, scratch);
     }
 }
 
@@ -324,15 +399,14 @@ fn scan_octant(
     oct: &Octant,
     last_row: i64,
     (r2, rb2): (f64, f64),
-    blocked: &impl Fn(usize, Cell) -> bool,
+    reader: &mut impl RowReader,
     scratch: &mut FovScratch,
-    visit: &mut impl FnMut(usize, Cell),
 ) {
     let FovScratch { open, next, runs, rows } = scratch;
     open.clear();
     // The origin's minor-axis neighbour (0, 1) touches only the diagonal ray, at the corner
     // it shares with the origin; a wall there (or the grid edge) hides the whole diagonal.
-    let diagonal_open = oct.minor_room >= 1 && !blocked(oct.idx(0, 1), oct.cell(0, 1));
+    let diagonal_open = oct.minor_room >= 1 && !reader.blocks(oct, 0, 1);
     open.push(Interval {
         lo: End::at_row_0(0, 1),
         lo_incl: true,
@@ -349,7 +423,6 @@ fn scan_octant(
         }
         let (c_vis, c_exam_max) = rows[d as usize];
         let c_emit_max = c_vis.min(d - oct.diag_emit_gap).min(oct.minor_room);
-        let row_base = oct.origin_idx + d * oct.major_stride;
         runs.clear();
         let mut last_examined = -1i64;
         for iv in open.iter_mut() {
@@ -375,22 +448,13 @@ fn scan_octant(
             let v_lo = v_lo.max(e_lo);
             let v_hi = v_hi.min(in_hi);
             // The diagonal ray also grazes the corner of (d, d−1) in its own row.
-            let v_hi =
-                if v_hi == d && v_lo <= v_hi && blocked(oct.idx(d, d - 1), oct.cell(d, d - 1)) {
-                    v_hi - 1
-                } else {
-                    v_hi
-                };
-            let mut i = row_base + e_lo * oct.minor_stride;
-            for c in e_lo..in_hi + 1 {
-                let cell = oct.cell(d, c);
-                if c >= v_lo && c <= v_hi {
-                    visit(i as usize, cell);
-                }
-                if blocked(i as usize, cell) {
-                    push_run(runs, c, c);
-                }
-                i += oct.minor_stride;
+            let v_hi = if v_hi == d && v_lo <= v_hi && reader.blocks(oct, d, d - 1) {
+                v_hi - 1
+            } else {
+                v_hi
+            };
+            if e_lo <= in_hi {
+                reader.row(oct, d, (e_lo, in_hi), (v_lo, v_hi), runs);
             }
             // Columns beyond the grid edge block, as one run.
             if e_hi > oct.minor_room {
@@ -406,7 +470,7 @@ fn scan_octant(
 
 /// Appends the blocking columns `first..=last`, merging with the previous run when adjacent.
 #[inline]
-fn push_run(runs: &mut Vec<(i64, i64)>, first: i64, last: i64) {
+pub(crate) fn push_run(runs: &mut Vec<(i64, i64)>, first: i64, last: i64) {
     match runs.last_mut() {
         Some(prev) if prev.1 + 1 >= first => prev.1 = prev.1.max(last),
         _ => runs.push((first, last)),

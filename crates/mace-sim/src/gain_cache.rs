@@ -7,8 +7,14 @@
 //! nothing outside that range). Lookups are by cell index in a `HashMap` that is never
 //! iterated, so the cache returns exactly what a fresh ray cast would and cannot change a
 //! decision.
+//!
+//! A miss is ray-cast on the cache's own [`BeliefBits`] of the robot's belief, kept in step
+//! by [`GainCache::touch`]: the same scan and the same number as
+//! [`information_gain`] on the belief, reading whole stretches of a row at a time (debug
+//! builds check every miss against the cell-by-cell ray cast).
 
-use mace_core::grid::{BeliefGrid, Cell, GridGeometry};
+use mace_core::belief_bits::BeliefBits;
+use mace_core::grid::{Belief, BeliefGrid, Cell, GridGeometry};
 use mace_core::sensing::information_gain;
 use mace_core::visibility::FovScratch;
 use std::collections::HashMap;
@@ -24,6 +30,8 @@ pub struct GainCache {
     tiles_w: u32,
     tiles_h: u32,
     tile_stamp: Vec<u32>,
+    /// The robot's belief as bit planes, for the ray casts of misses.
+    bits: BeliefBits,
     entries: HashMap<u32, (u32, u32)>,
     /// Gains ray-cast.
     pub computed: u64,
@@ -32,7 +40,8 @@ pub struct GainCache {
 }
 
 impl GainCache {
-    /// An empty cache for gains with a ray-cast range of `range_cells`.
+    /// An empty cache for gains with a ray-cast range of `range_cells`, for a robot whose
+    /// belief is still all unknown.
     pub fn new(geom: &GridGeometry, range_cells: f64) -> Self {
         let tiles_w = geom.width().div_ceil(TILE);
         let tiles_h = geom.height().div_ceil(TILE);
@@ -42,17 +51,21 @@ impl GainCache {
             tiles_w,
             tiles_h,
             tile_stamp: vec![0; (tiles_w * tiles_h) as usize],
+            bits: BeliefBits::unknown(geom),
             entries: HashMap::new(),
             computed: 0,
             hits: 0,
         }
     }
 
-    /// Records that cell `idx` changed when the journal reached length `stamp`.
+    /// Records that cell `idx` changed to `state` when the journal reached length `stamp`.
+    /// Every change of the belief must be recorded, or later misses would ray-cast on a
+    /// stale copy.
     #[inline]
-    pub fn touch(&mut self, idx: usize, stamp: u32) {
+    pub fn touch(&mut self, idx: usize, stamp: u32, state: Belief) {
         let (x, y) = (idx as u32 % self.width, idx as u32 / self.width);
         self.tile_stamp[((y / TILE) * self.tiles_w + x / TILE) as usize] = stamp;
+        self.bits.set(idx, state);
     }
 
     /// The gain at `pos` for `belief`, whose journal has length `stamp`.
@@ -74,7 +87,12 @@ impl GainCache {
             self.hits += 1;
             return f64::from(g);
         }
-        let g = information_gain(belief, pos, self.range_cells, fov);
+        let g = self.bits.information_gain(pos, self.range_cells, fov);
+        debug_assert_eq!(
+            g,
+            information_gain(belief, pos, self.range_cells, fov),
+            "the bits must follow the belief: every change goes through touch"
+        );
         self.computed += 1;
         if self.entries.len() >= MAX_ENTRIES {
             self.entries.clear();
@@ -138,18 +156,18 @@ mod tests {
         let mut fov = FovScratch::new();
         let p = Cell::new(10, 10);
         b.set(geom.idx(p), Belief::Free);
-        cache.touch(geom.idx(p), 1);
+        cache.touch(geom.idx(p), 1, Belief::Free);
         let g1 = cache.gain(&b, p, 1, &mut fov);
         assert_eq!(cache.gain(&b, p, 1, &mut fov), g1);
         assert_eq!(cache.hits, 1);
         // A change far away keeps the entry; a change in range invalidates it.
         let far = geom.idx(Cell::new(60, 60));
         b.set(far, Belief::Occupied);
-        cache.touch(far, 2);
+        cache.touch(far, 2, Belief::Occupied);
         assert_eq!(cache.gain(&b, p, 2, &mut fov), g1);
         let near = geom.idx(Cell::new(12, 10));
         b.set(near, Belief::Occupied);
-        cache.touch(near, 3);
+        cache.touch(near, 3, Belief::Occupied);
         let g3 = cache.gain(&b, p, 3, &mut fov);
         assert_eq!(g3, f64::from(information_gain(&b, p, 10.0, &mut fov)));
         assert!(g3 < g1);
@@ -158,10 +176,13 @@ mod tests {
         // keeps the entry: tile (1, 1) spans cells 16..=31, at least 6 cells off in both
         // axes from (10, 10), and 6² + 6² > 8².
         let mut cache = GainCache::new(&geom, 8.0);
+        for i in [geom.idx(p), far, near] {
+            cache.touch(i, 3, b.at(i));
+        }
         let g = cache.gain(&b, p, 3, &mut fov);
         let corner = geom.idx(Cell::new(16, 16));
         b.set(corner, Belief::Occupied);
-        cache.touch(corner, 4);
+        cache.touch(corner, 4, Belief::Occupied);
         assert_eq!(cache.gain(&b, p, 4, &mut fov), g);
         assert_eq!(cache.hits, 1);
     }
@@ -186,7 +207,7 @@ mod tests {
                 if b.at(i) == Belief::Unknown {
                     b.set(i, if occupied { Belief::Occupied } else { Belief::Free });
                     stamp += 1;
-                    cache.touch(i, stamp);
+                    cache.touch(i, stamp, b.at(i));
                 }
                 if k % 5 == 0 {
                     for &(qx, qy) in &queries {

@@ -281,7 +281,7 @@ impl Robot {
         for k in from..self.journal.len() {
             let i = self.journal[k] as usize;
             self.frontiers.on_change(&self.belief, i);
-            self.gains.touch(i, stamp);
+            self.gains.touch(i, stamp, self.belief.at(i));
             if self.belief.at(i) == Belief::Free {
                 on_free(i);
             }
