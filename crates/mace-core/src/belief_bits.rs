@@ -137,10 +137,16 @@ fn span(oct: &Octant, base: i64, lo: i64, hi: i64) -> (usize, usize) {
 
 /// The bits of word `k` of a line at positions `a..=b`.
 #[inline]
-fn masked(words: &[[u64; 2]], plane: usize, k: usize, a: usize, b: usize) -> u64 {
+fn stretch_mask(k: usize, a: usize, b: usize) -> u64 {
     let lo = if k == a / 64 { !0u64 << (a % 64) } else { !0 };
     let hi = if k == b / 64 { !0u64 >> (63 - b % 64) } else { !0 };
-    words[k][plane] & lo & hi
+    lo & hi
+}
+
+/// The bits of plane `plane` in word `k` of a line at positions `a..=b`.
+#[inline]
+fn masked(words: &[[u64; 2]], plane: usize, k: usize, a: usize, b: usize) -> u64 {
+    words[k][plane] & stretch_mask(k, a, b)
 }
 
 impl RowReader for GainReader<'_> {
@@ -161,8 +167,19 @@ impl RowReader for GainReader<'_> {
         let (words, base) = line(self.bits, oct, d);
         if v.0 <= v.1 {
             let (a, b) = span(oct, base, v.0, v.1);
-            for k in a / 64..=b / 64 {
-                self.gain += masked(words, UNKNOWN, k, a, b).count_ones();
+            for (k, word) in words.iter().enumerate().take(b / 64 + 1).skip(a / 64) {
+                // Words wholly unknown or wholly known within the stretch are common (open
+                // unexplored space, the known interior) and need no popcount, which the
+                // baseline x86-64 target has no instruction for.
+                let mask = stretch_mask(k, a, b);
+                let m = word[UNKNOWN] & mask;
+                self.gain += if m == 0 {
+                    0
+                } else if m == mask {
+                    (b.min(k * 64 + 63) + 1 - a.max(k * 64)) as u32
+                } else {
+                    m.count_ones()
+                };
             }
         }
         // Blocking columns in ascending order: ascending positions when the octant's
