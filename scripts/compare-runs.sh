@@ -8,6 +8,8 @@
 # Usage: bash scripts/compare-runs.sh [BASE_REV] [OUT_DIR] [-- RUN ARGS…]
 #   default RUN ARGS: --map maze,tunnels,tunnels_modified,urban --strategy mace,rendezvous,opportunistic --seeds 20 --log none
 #   (the paper's three by name, which every build knows; add perfect-comm,no-comm for the bounds)
+# Also prints each side's wall time for its run and their ratio (both builds, same machine,
+# one after the other, so compare ratios only within one run of the script).
 # Examples:
 #   bash scripts/compare-runs.sh main runs/identity            # a refactor changes nothing
 #   bash scripts/compare-runs.sh main runs/fix -- --map maze,tunnels,tunnels_modified,urban \
@@ -56,10 +58,15 @@ echo "== building the working tree"
 find crates benches -name '*.rs' -exec touch {} +
 build head Cargo.toml
 
+declare -A wall
 for side in base head; do
   echo "== mace run ${run_args[*]} ($side)"
+  start=$(date +%s.%N)
   "$out/mace-$side" run "${run_args[@]}" --out "$out/$side" >"$out/$side.txt" 2>"$out/$side.log"
+  wall[$side]=$(python3 -c "print(f'{$(date +%s.%N) - $start:.1f}')")
+  echo "   wall time: ${wall[$side]} s"
 done
+echo "wall time: base ${wall[base]} s, head ${wall[head]} s: head $(python3 -c "print(f'{${wall[base]} / ${wall[head]}:.2f}')")x as fast (one run each, base first)"
 
 python3 - "$out/base" "$out/head" "${IGNORE_COLUMNS:-}" <<'PY'
 import csv, statistics, sys
