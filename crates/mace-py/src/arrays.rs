@@ -22,18 +22,14 @@ pub(crate) fn truth_code(t: Truth) -> u8 {
 pub(crate) fn belief<'py>(py: Python<'py>, belief: &BeliefGrid) -> Bound<'py, PyArray2<u8>> {
     let g = belief.geometry();
     let flat: Vec<u8> = belief.cells().iter().map(|&b| belief_code(b)).collect();
-    grid(py, flat, g.height() as usize, g.width() as usize)
+    matrix(py, flat, [g.height() as usize, g.width() as usize])
 }
 
 /// An H x W uint8 array of `truth` (1 free, 2 occupied).
 pub(crate) fn truth<'py>(py: Python<'py>, truth: &TruthGrid) -> Bound<'py, PyArray2<u8>> {
     let g = truth.geometry();
     let flat: Vec<u8> = truth.cells().iter().map(|&t| truth_code(t)).collect();
-    grid(py, flat, g.height() as usize, g.width() as usize)
-}
-
-fn grid(py: Python<'_>, flat: Vec<u8>, h: usize, w: usize) -> Bound<'_, PyArray2<u8>> {
-    PyArray1::from_vec(py, flat).reshape([h, w]).expect("h * w cells")
+    matrix(py, flat, [g.height() as usize, g.width() as usize])
 }
 
 /// An N x 2 int32 array of cells, `(x, y)` = (column, row) per row.
@@ -52,8 +48,7 @@ pub(crate) fn square_bool(
     n: usize,
     linked: impl Fn(usize, usize) -> bool,
 ) -> Bound<'_, PyArray2<bool>> {
-    let flat: Vec<bool> = (0..n * n).map(|k| linked(k / n, k % n)).collect();
-    PyArray1::from_vec(py, flat).reshape([n, n]).expect("n * n entries")
+    matrix(py, (0..n * n).map(|k| linked(k / n, k % n)).collect(), [n, n])
 }
 
 /// `flat` as an array of shape `[a, b, c]`.

@@ -191,7 +191,6 @@ impl PyView {
 struct PyHooks {
     obj: Py<PyAny>,
     has_on_contact: bool,
-    ranked: Vec<(Cell, f64)>,
 }
 
 impl PyHooks {
@@ -233,19 +232,10 @@ impl PyHooks {
 
 impl StrategyHooks for PyHooks {
     fn plan(&mut self, view: &mut TrialView<'_, '_>, robot: usize) -> Option<Route> {
-        let mut ranked = std::mem::take(&mut self.ranked);
-        ranked.clear();
         let geom = view.geometry();
-        {
-            let (groups, u) = view.rank_frontiers(robot);
-            ranked.extend(
-                groups.iter().zip(u).filter(|(_, u)| u.is_finite()).map(|(f, &u)| (f.rep, u)),
-            );
-        }
-        // Stable: equal utilities keep the frontier order, as default exploration's argmax.
-        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let snapshot = PyView::snapshot(view, robot, ranked.clone());
-        self.ranked = ranked;
+        let mut ranked = Vec::new();
+        view.rank_frontiers(robot, &mut ranked);
+        let snapshot = PyView::snapshot(view, robot, ranked);
         let cell = Python::attach(|py| {
             let answer = self.obj.bind(py).call_method1("plan", (snapshot, robot));
             match answer.and_then(|a| Self::target_cell(py, &a, &geom, robot)) {
@@ -297,7 +287,7 @@ pub(crate) fn register_strategy(
                     ));
                 }
                 let has_on_contact = obj.hasattr("on_contact")?;
-                Ok(PyHooks { obj: obj.unbind(), has_on_contact, ranked: Vec::new() })
+                Ok(PyHooks { obj: obj.unbind(), has_on_contact })
             });
             match made {
                 Ok(hooks) => Box::new(hooks) as Box<dyn StrategyHooks>,

@@ -9,7 +9,7 @@ use mace_cli::configload;
 use mace_core::TruthGrid;
 use mace_core::grid::Cell;
 use mace_sim::{SimConfig, Strategy, StrategyHooks, Trial};
-use numpy::{PyArray2, PyArrayMethods as _};
+use numpy::PyArray2;
 use pyo3::exceptions::PyIndexError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -211,10 +211,7 @@ impl PyTrial {
     /// The team's start cell `(x, y)`.
     #[getter]
     fn start(&self) -> (i32, i32) {
-        self.read(|t| {
-            let c = t.result().start;
-            (c.x, c.y)
-        })
+        self.read(|t| (t.start().x, t.start().y))
     }
 
     /// The robots' cells, an N x 2 int32 array of `(x, y)` = (column, row).
@@ -226,12 +223,10 @@ impl PyTrial {
     /// This step's links, an N x N bool array (`links()[a, b]`: a and b in communication;
     /// the diagonal is false).
     fn links<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<bool>> {
-        let (n, flat) = self.read(|t| {
-            let n = t.robots().len();
+        self.read(|t| {
             let l = t.links();
-            (n, (0..n * n).map(|k| k / n != k % n && l.linked(k / n, k % n)).collect::<Vec<_>>())
-        });
-        numpy::PyArray1::from_vec(py, flat).reshape([n, n]).expect("n * n")
+            arrays::square_bool(py, t.robots().len(), |a, b| a != b && l.linked(a, b))
+        })
     }
 
     /// Robot `i`'s belief, an H x W uint8 array: 0 unknown, 1 free, 2 occupied.

@@ -223,6 +223,18 @@ fn prepare_terms(
     true
 }
 
+/// The frontiers of `ws` (after [`prepare`] or [`rank`]) that are reachable, as each
+/// group's representative with its `U_front`, into `out`, highest first; equal utilities
+/// keep the frontier order (the sort is stable), as [`argmax`] takes the first, so `out[0]`
+/// is what [`pick_frontier`] would pick.
+pub(crate) fn ranked_into(ws: &Workspace, out: &mut Vec<(Cell, f64)>) {
+    out.clear();
+    out.extend(
+        ws.frontiers.iter().zip(&ws.u).filter(|(_, u)| u.is_finite()).map(|(f, &u)| (f.rep, u)),
+    );
+    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+}
+
 /// The reachable frontier with the highest `U_front` (after [`prepare`]), with its path in
 /// `ws.path`, recorded as the robot's plan. `None` when no frontier is reachable.
 pub(crate) fn pick_frontier(robot: &mut Robot, ws: &mut Workspace, t: u64) -> Option<Target> {

@@ -152,6 +152,11 @@ impl<'a> Trial<'a> {
         self.t
     }
 
+    /// The team's start cell.
+    pub fn start(&self) -> Cell {
+        self.start
+    }
+
     /// The robots.
     pub fn robots(&self) -> &[Robot] {
         &self.robots
@@ -206,16 +211,7 @@ impl<'a> Trial<'a> {
         out.clear();
         let t = self.t;
         if crate::explore::rank(&mut self.robots[i], &self.p, &mut self.ws, t) {
-            let ws = &self.ws;
-            out.extend(
-                ws.frontiers
-                    .iter()
-                    .zip(&ws.u)
-                    .filter(|(_, u)| u.is_finite())
-                    .map(|(f, &u)| (f.rep, u)),
-            );
-            // Stable: equal utilities keep the frontier order, as `argmax` takes the first.
-            out.sort_by(|a, b| b.1.total_cmp(&a.1));
+            crate::explore::ranked_into(&self.ws, out);
         }
     }
 

@@ -15,7 +15,6 @@ use crate::observer::Event;
 use crate::params::Params;
 use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::workspace::Workspace;
-use mace_core::frontier::Frontier;
 use mace_core::grid::{Belief, Cell, GridGeometry};
 use mace_core::plans::Plan;
 
@@ -164,16 +163,14 @@ impl TrialView<'_, '_> {
         self.ws.robot_field.cells_at(cell)
     }
 
-    /// Robot `i`'s frontier groups and their `U_front`, as default exploration prepares them
-    /// before it picks the highest (including the individual region update when it is due,
-    /// as default exploration would make it): groups, then utilities, index for index; an
-    /// unreachable group's utility is not finite. Both are empty when the robot knows no
-    /// frontier.
-    pub fn rank_frontiers(&mut self, i: usize) -> (&[Frontier], &[f64]) {
+    /// Robot `i`'s reachable frontier cells (each group's representative) with their
+    /// `U_front`, into `out`, highest first, as default exploration prepares them before it
+    /// picks the first (including the individual region update when it is due, as default
+    /// exploration would make it). Empty when the robot knows no reachable frontier.
+    pub fn rank_frontiers(&mut self, i: usize, out: &mut Vec<(Cell, f64)>) {
+        out.clear();
         if explore::prepare(&mut self.robots[i], self.p, self.ws, self.t) {
-            (&self.ws.frontiers, &self.ws.u)
-        } else {
-            (&[], &[])
+            explore::ranked_into(self.ws, out);
         }
     }
 
