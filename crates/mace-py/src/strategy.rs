@@ -9,8 +9,8 @@
 
 use crate::arrays;
 use mace_core::grid::{Cell, GridGeometry};
+use mace_sim::DynamicBuild;
 use mace_sim::robot::TargetKind;
-use mace_sim::strategy::DynamicBuild;
 use mace_sim::{Contact, Route, SimConfig, Strategy, StrategyHooks, TrialView};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;

@@ -136,10 +136,9 @@ impl PyTrial {
         config: Option<PathBuf>,
         set: Vec<String>,
     ) -> PyResult<Self> {
-        let strategy: Strategy =
-            strategy.parse().map_err(|e: mace_sim::strategy::UnknownStrategy| {
-                crate::bad_input(py, e.to_string())
-            })?;
+        let strategy: Strategy = strategy
+            .parse()
+            .map_err(|e: mace_sim::UnknownStrategy| crate::bad_input(py, e.to_string()))?;
         let map = plan_map(py, map, config, set)?;
         let cell = new_trial(py, map, strategy, seed, None)?;
         Ok(Self { inner: Mutex::new(State { cell, broken: None }) })

@@ -19,7 +19,7 @@
 //! after 90 %`.
 
 use mace_core::Cell;
-use mace_sim::{SimConfig, StepObserver, Strategy, Trial};
+use mace_sim::{SimConfig, StepObserver, StepState, Strategy, Trial};
 use rayon::prelude::*;
 
 /// What one trial did.
@@ -42,7 +42,7 @@ struct Watch {
 }
 
 impl StepObserver for Watch {
-    fn on_step(&mut self, trial: &Trial<'_>, _events: &[mace_sim::Event]) {
+    fn on_step(&mut self, trial: &StepState<'_>, _events: &[mace_sim::Event]) {
         let robots = trial.robots();
         for r in robots {
             self.probe.robot_steps += 1;
@@ -66,7 +66,7 @@ impl StepObserver for Watch {
         }
     }
 
-    fn on_finish(&mut self, trial: &Trial<'_>, result: &mace_sim::TrialResult) {
+    fn on_finish(&mut self, trial: &StepState<'_>, result: &mace_sim::TrialResult) {
         self.probe.steps = result.steps;
         self.probe.distance_m = trial.robots().iter().map(|r| r.stats.distance_m).sum();
     }

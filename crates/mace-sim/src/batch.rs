@@ -3,8 +3,9 @@
 //! strategy, seed and config).
 
 use crate::config::SimConfig;
-use crate::metrics::{TrialResult, largest_component};
-use crate::strategy::Strategy;
+use crate::metrics::largest_component;
+use crate::result::TrialResult;
+use crate::strategies::Strategy;
 use crate::trial::{SimError, Trial, start_cell_in};
 use mace_core::grid::TruthGrid;
 use rayon::prelude::*;

@@ -13,7 +13,7 @@ use mace_core::grid::TruthGrid;
 
 /// Who a trial links: the config's communication model, or one of the two reference
 /// conditions that bound what communication can be worth (the strategies `perfect-comm` and
-/// `no-comm`, [`crate::StrategyHooks::link_rule`]).
+/// `no-comm`, `StrategyHooks::link_rule`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LinkRule {
     /// Links from the config's `comm` model on the true map (every strategy of the paper).

@@ -10,6 +10,7 @@
 
 pub mod batch;
 pub mod config;
+pub mod event;
 mod exchange;
 mod explore;
 mod gain_cache;
@@ -17,6 +18,7 @@ pub mod metrics;
 pub mod observer;
 mod params;
 mod react;
+pub mod result;
 pub mod robot;
 mod strategies;
 pub mod strategy;
@@ -27,10 +29,13 @@ mod workspace;
 
 pub use batch::{BatchMap, TrialSpec, run_batch, trial_specs};
 pub use config::SimConfig;
+pub use event::Event;
 pub use exchange::{LinkRule, Links};
-pub use metrics::{CommStats, StepRecord, TrialResult};
-pub use observer::{Event, StepObserver};
-pub use strategy::{Strategy, StrategyHooks, StrategyInfo};
+pub use metrics::{CommStats, StepRecord};
+pub use observer::{StepObserver, StepState};
+pub use result::TrialResult;
+pub use strategies::{DynamicBuild, RegisterError, Strategy, UnknownStrategy, registered_names};
+pub use strategy::{StrategyHooks, StrategyInfo};
 pub use trial::{SimError, Trial, start_cell};
 pub use view::{Activity, Contact, Route, TrialView};
 pub use windows::{RobotWindow, WhyNot, WindowKind, WindowOutcome, WindowRecord};

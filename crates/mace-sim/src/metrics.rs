@@ -1,11 +1,12 @@
-//! Trial metrics (SPEC §8): coverage kept incrementally, per-step records and the per-trial
-//! result.
+//! Trial metrics (SPEC §8): coverage kept incrementally, per-step records and the
+//! communication counters (the per-trial result that gathers them is in `result`).
 //!
 //! Coverage is measured against the **explorable** cells (free cells connected to the start
 //! cell). [`Coverage`] counts, for each explorable cell, how many robots know it free, so the
 //! union (global coverage) and the intersection (shared coverage) change in `O(1)` per cell
 //! learned instead of a scan of the map every step.
 
+#[cfg(doc)]
 use crate::windows::WindowRecord;
 use mace_core::grid::{Cell, TruthGrid};
 
@@ -173,48 +174,6 @@ pub struct CommStats {
     /// (with `explore_steps`, the new cells per robot-step of ordinary exploration, against
     /// windows.csv's `travel_new_cells` / `travel_steps` on the way to a window).
     pub explore_new_cells: u64,
-}
-
-/// The outcome of one trial.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TrialResult {
-    /// Map name.
-    pub map: String,
-    /// Strategy name.
-    pub strategy: crate::Strategy,
-    /// Seed.
-    pub seed: u64,
-    /// The team's start cell.
-    pub start: Cell,
-    /// Whether shared coverage reached the target before `max_steps`.
-    pub finished: bool,
-    /// Steps taken (the finish step when finished).
-    pub steps: u64,
-    /// Global coverage at the end.
-    pub global_coverage: f64,
-    /// Shared coverage at the end.
-    pub shared_coverage: f64,
-    /// Distance per robot, metres.
-    pub distance_m: Vec<f64>,
-    /// Communication counters.
-    pub comm: CommStats,
-    /// Coverage after the first sensing (step 0) and after every step.
-    pub progress: Vec<StepRecord>,
-    /// Every MACE window and Rendezvous meeting, in canonical order (closing step, then
-    /// robots); windows still scheduled at the end close as `open_at_end` at `steps`.
-    pub windows: Vec<WindowRecord>,
-    /// Wall-clock seconds spent choosing targets (all robots). Not deterministic: excluded
-    /// from equality checks between runs.
-    pub planner_s: f64,
-    /// Wall-clock seconds for the whole trial. Not deterministic either.
-    pub wall_s: f64,
-}
-
-impl TrialResult {
-    /// The result without its wall-clock fields, for comparing runs.
-    pub fn deterministic_part(&self) -> TrialResult {
-        TrialResult { planner_s: 0.0, wall_s: 0.0, ..self.clone() }
-    }
 }
 
 #[cfg(test)]

@@ -12,8 +12,8 @@
 //! the results are written to every member, so the members of a pair always hold identical
 //! copies.
 
+use crate::event::Event;
 use crate::explore;
-use crate::observer::Event;
 use crate::robot::TargetKind;
 use crate::strategy::StrategyHooks;
 use crate::view::{Contact, TrialView};

@@ -2,13 +2,16 @@
 //! or `max_steps` pass. [`Trial::step`] is the step loop of Algorithm 1 for the whole team.
 
 use crate::config::SimConfig;
+use crate::event::Event;
 use crate::exchange::{Links, exchange};
-use crate::metrics::{CommStats, Coverage, StepRecord, TrialResult, largest_component};
-use crate::observer::{Event, StepObserver};
+use crate::metrics::{CommStats, Coverage, StepRecord, largest_component};
+use crate::observer::{StepObserver, StepState};
 use crate::params::Params;
 use crate::react;
+use crate::result::TrialResult;
 use crate::robot::{Robot, Target, TargetKind};
-use crate::strategy::{Strategy, StrategyHooks};
+use crate::strategies::Strategy;
+use crate::strategy::StrategyHooks;
 use crate::view::{Activity, TrialView};
 use crate::windows::WindowRecord;
 use crate::workspace::Workspace;
@@ -187,6 +190,22 @@ impl<'a> Trial<'a> {
         self.p.cfg
     }
 
+    /// The trial as an observer sees it now: read-only borrows of its state.
+    pub fn state(&self) -> StepState<'_> {
+        StepState {
+            step: self.t,
+            map_name: &self.map_name,
+            strategy: self.strategy,
+            seed: self.seed,
+            start: self.start,
+            config: self.p.cfg,
+            truth: self.truth,
+            robots: &self.robots,
+            coverage: &self.coverage,
+            links: &self.links,
+        }
+    }
+
     /// Communication counters so far.
     pub fn comm_stats(&self) -> &CommStats {
         &self.comm
@@ -217,12 +236,12 @@ impl<'a> Trial<'a> {
 
     /// Runs the trial to its end and returns the result.
     pub fn run(mut self, observer: &mut impl StepObserver) -> TrialResult {
-        observer.on_start(&self);
+        observer.on_start(&self.state());
         while !self.is_over() {
             self.step(observer);
         }
         let result = self.result();
-        observer.on_finish(&self, &result);
+        observer.on_finish(&self.state(), &result);
         result
     }
 
@@ -279,7 +298,7 @@ impl<'a> Trial<'a> {
         if self.coverage.shared() >= self.p.cfg.coverage_target {
             self.finished = true;
         }
-        observer.on_step(self, &self.events);
+        observer.on_step(&self.state(), &self.events);
     }
 
     fn record_progress(&mut self) {

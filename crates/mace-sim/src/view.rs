@@ -8,10 +8,10 @@
 //! parameters (`p`) directly; hooks defined elsewhere use the public methods.
 
 use crate::config::SimConfig;
+use crate::event::Event;
 use crate::exchange::Links;
 use crate::explore;
 use crate::metrics::CommStats;
-use crate::observer::Event;
 use crate::params::Params;
 use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::workspace::Workspace;
@@ -20,7 +20,7 @@ use mace_core::plans::Plan;
 
 /// A target with its path, ready to be followed: made only by [`TrialView`]'s planning
 /// methods (and this crate's strategies), so a target always comes with the path the view
-/// just computed for it. Return it from [`crate::StrategyHooks::plan`] before asking the
+/// just computed for it. Return it from `StrategyHooks::plan` before asking the
 /// view for another one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[must_use]
@@ -40,7 +40,7 @@ impl Route {
     }
 }
 
-/// What a subteam's exchange changed, for [`crate::StrategyHooks::on_contact`].
+/// What a subteam's exchange changed, for `StrategyHooks::on_contact`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Contact {
     /// Some member's map changed by more than `Δm` since its last region update.
@@ -51,7 +51,7 @@ pub struct Contact {
 }
 
 /// What a robot did in the move and sense phases of this step (for
-/// [`crate::StrategyHooks::end_of_step`]; earlier hooks see the previous step's).
+/// `StrategyHooks::end_of_step`; earlier hooks see the previous step's).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Activity {
     /// It stood waiting (and did not move).

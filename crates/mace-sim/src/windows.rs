@@ -2,9 +2,9 @@
 //! trial did — who was how far from the corridor when it opened, who went for it and who
 //! did not and why, who arrived and waited, how it ended. The CLI writes them to
 //! `windows.csv`, one row per record; the summary counters of a trial are counts over them
-//! (see [`crate::CommStats`]).
+//! (see `metrics::CommStats`).
 //!
-//! Strategies fill a [`PendingWindow`] while a window is scheduled and turn it into a
+//! Strategies fill a `PendingWindow` while a window is scheduled and turn it into a
 //! [`WindowRecord`] when it closes. Nothing here is read by a decision: the records are
 //! measurements only.
 

@@ -39,14 +39,14 @@ pub struct Workspace {
     /// Distance field from the planning robot.
     pub robot_field: DistanceField,
     /// The robot state `robot_field` was computed for, when it was computed by
-    /// [`crate::explore::compute_robot_field`]; other computations go through
+    /// `explore::compute_robot_field`; other computations go through
     /// [`Self::unkeyed_robot_field`], which clears it.
     pub robot_field_key: Option<FieldKey>,
     /// Whether `robot_field` was searched only within the planning radius.
     pub robot_field_limited: bool,
     /// Fields computed for a robot ahead of its planning (the region auction computes every
     /// member's field on the fused map), index = robot; taken by
-    /// [`crate::explore::compute_robot_field`] while the key still matches the robot.
+    /// `explore::compute_robot_field` while the key still matches the robot.
     pub prepared_fields: Vec<(Option<FieldKey>, DistanceField)>,
     /// Distance field from a region point, meeting point or corridor.
     pub aux_field: DistanceField,

@@ -9,7 +9,7 @@ use mace_core::mapgen::urban::{self, UrbanParams};
 use mace_core::visibility::{FovScratch, for_each_visible};
 use mace_sim::batch::{BatchMap, run_batch, trial_specs};
 use mace_sim::{
-    Event, LinkRule, SimConfig, StepObserver, Strategy, Trial, TrialResult, WindowKind,
+    Event, LinkRule, SimConfig, StepObserver, StepState, Strategy, Trial, TrialResult, WindowKind,
     WindowOutcome, start_cell,
 };
 
@@ -55,7 +55,7 @@ impl Checker {
         }
     }
 
-    fn see(&mut self, trial: &Trial<'_>) {
+    fn see(&mut self, trial: &StepState<'_>) {
         let truth = trial.truth();
         let geom = *truth.geometry();
         let range = trial.config().lidar_range_m / geom.resolution_m();
@@ -74,7 +74,7 @@ impl Checker {
         }
     }
 
-    fn check(&self, trial: &Trial<'_>) {
+    fn check(&self, trial: &StepState<'_>) {
         let truth = trial.truth();
         let t = trial.step_count();
         for (i, r) in trial.robots().iter().enumerate() {
@@ -97,7 +97,7 @@ impl Checker {
 }
 
 impl StepObserver for Checker {
-    fn on_start(&mut self, trial: &Trial<'_>) {
+    fn on_start(&mut self, trial: &StepState<'_>) {
         let n = trial.robots().len();
         self.rule = trial.strategy().build(trial.config(), trial.truth().geometry()).link_rule();
         self.possible = vec![vec![false; trial.truth().len()]; n];
@@ -106,7 +106,7 @@ impl StepObserver for Checker {
         self.check(trial);
     }
 
-    fn on_step(&mut self, trial: &Trial<'_>, events: &[Event]) {
+    fn on_step(&mut self, trial: &StepState<'_>, events: &[Event]) {
         // The exchange of this step used the links at the positions before the move.
         let cfg = trial.config();
         let truth = trial.truth();
@@ -251,7 +251,7 @@ fn pair_schedules_stay_identical() {
         schedules: u32,
     }
     impl StepObserver for PairCheck {
-        fn on_step(&mut self, trial: &Trial<'_>, events: &[Event]) {
+        fn on_step(&mut self, trial: &StepState<'_>, events: &[Event]) {
             let robots = trial.robots();
             let t = trial.step_count();
             for a in 0..robots.len() {

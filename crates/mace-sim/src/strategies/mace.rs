@@ -22,7 +22,7 @@
 
 use crate::config::{CorridorAnchor, SimConfig, VariantConfig};
 use crate::explore;
-use crate::observer::Event;
+use crate::event::Event;
 use crate::robot::{Robot, Target, TargetKind, Wait};
 use crate::strategy::{StrategyHooks, StrategyInfo};
 use crate::view::{Contact, Route, TrialView};
@@ -924,7 +924,7 @@ mod tests {
     use super::*;
     use crate::Trial;
     use crate::config::{FrontierConfig, SimConfig, WindowConfig};
-    use crate::strategy::Strategy;
+    use crate::strategies::Strategy;
     use mace_core::formats::ascii;
     use mace_core::grid::TruthGrid;
 

@@ -27,3 +27,6 @@ registry! {
     mace_cap,
     mace_adaptive,
 }
+
+mod registry;
+pub use registry::{DynamicBuild, RegisterError, Strategy, UnknownStrategy, registered_names};

@@ -12,7 +12,7 @@
 
 use crate::config::SimConfig;
 use crate::explore;
-use crate::observer::Event;
+use crate::event::Event;
 use crate::robot::{Meeting, Robot, Target, TargetKind, Wait};
 use crate::strategy::{StrategyHooks, StrategyInfo};
 use crate::view::{Contact, Route, TrialView};

@@ -1,5 +1,5 @@
-//! The MCAP trial log as a [`StepObserver`]: turns a running [`Trial`] into `TrialLog` calls
-//! — the true map at step 0, beliefs every [`BELIEF_EVERY_STEPS`] steps and for each member
+//! The MCAP trial log as a [`StepObserver`]: turns a running trial's [`StepState`] into
+//! `TrialLog` calls — the true map at step 0, beliefs every [`BELIEF_EVERY_STEPS`] steps and for each member
 //! of an exchange that changed a map (each only when that robot's belief changed since its
 //! last belief message), and the scene, transforms, metrics and event lines every step (the
 //! writer itself writes plans and corridors only when they change). Cells become metres
@@ -16,7 +16,7 @@ use crate::mcap_log::{
 };
 use anyhow::Context as _;
 use mace_core::{Cell, GridGeometry};
-use mace_sim::{Event, StepObserver, Trial, TrialResult};
+use mace_sim::{Event, StepObserver, StepState, TrialResult};
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
@@ -112,7 +112,7 @@ impl McapObserver {
 
     /// Writes the belief of every robot `k` with `which(k)`, unless it is unchanged since
     /// its last belief message (the viewer already shows it then).
-    fn beliefs(&mut self, trial: &Trial<'_>, which: impl Fn(usize) -> bool) {
+    fn beliefs(&mut self, trial: &StepState<'_>, which: impl Fn(usize) -> bool) {
         if self.detail != LogDetail::Full {
             return;
         }
@@ -126,7 +126,7 @@ impl McapObserver {
         }
     }
 
-    fn scene_and_metrics(&mut self, trial: &Trial<'_>) {
+    fn scene_and_metrics(&mut self, trial: &StepState<'_>) {
         let t = trial.step_count();
         let frame = scene_frame(trial, self.detail);
         let cov = trial.coverage();
@@ -149,12 +149,12 @@ impl McapObserver {
 }
 
 impl StepObserver for McapObserver {
-    fn on_start(&mut self, trial: &Trial<'_>) {
+    fn on_start(&mut self, trial: &StepState<'_>) {
         let start = trial.robots().first().map_or(Cell::new(0, 0), |r| r.pos);
         let meta = BTreeMap::from([
-            ("map".to_owned(), trial.result().map),
+            ("map".to_owned(), trial.map_name().to_owned()),
             ("strategy".to_owned(), trial.strategy().name().to_owned()),
-            ("seed".to_owned(), trial.result().seed.to_string()),
+            ("seed".to_owned(), trial.seed().to_string()),
             ("start_cell".to_owned(), format!("{} {}", start.x, start.y)),
             ("team_size".to_owned(), trial.robots().len().to_string()),
             ("log".to_owned(), self.detail.name().to_owned()),
@@ -168,7 +168,7 @@ impl StepObserver for McapObserver {
         self.scene_and_metrics(trial);
     }
 
-    fn on_step(&mut self, trial: &Trial<'_>, events: &[Event]) {
+    fn on_step(&mut self, trial: &StepState<'_>, events: &[Event]) {
         let t = trial.step_count();
         let geom = *trial.truth().geometry();
         for event in events {
@@ -192,7 +192,7 @@ impl StepObserver for McapObserver {
         self.scene_and_metrics(trial);
     }
 
-    fn on_finish(&mut self, trial: &Trial<'_>, result: &TrialResult) {
+    fn on_finish(&mut self, trial: &StepState<'_>, result: &TrialResult) {
         let t = trial.step_count();
         let text = if result.finished {
             format!("trial finished at step {t}: shared coverage {:.4}", result.shared_coverage)
@@ -279,7 +279,7 @@ fn describe(event: &Event, geom: &GridGeometry, out: &mut String) -> Option<Even
 /// What the scene topics show at the trial's current step. [`LogDetail::Summary`] keeps
 /// poses, waiting flags and links (so its logs have no plan or corridor topics);
 /// [`LogDetail::Full`] adds paths, targets, frontiers, regions and MACE corridors.
-pub fn scene_frame(trial: &Trial<'_>, detail: LogDetail) -> SceneFrame {
+pub fn scene_frame(trial: &StepState<'_>, detail: LogDetail) -> SceneFrame {
     let geom = trial.truth().geometry();
     let m = |c: Cell| geom.cell_center_m(c);
     let full = detail == LogDetail::Full;

@@ -17,7 +17,7 @@
 use super::csv_out::TrialRecord;
 use super::{RunPlan, shell_quote};
 use indicatif::{ProgressBar, ProgressStyle};
-use mace_sim::{Event, StepObserver, Trial, TrialResult, TrialSpec};
+use mace_sim::{Event, StepObserver, StepState, TrialResult, TrialSpec};
 use std::io::{IsTerminal as _, Write as _};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -56,11 +56,11 @@ impl<'a, O: StepObserver> TickObserver<'a, O> {
 }
 
 impl<O: StepObserver> StepObserver for TickObserver<'_, O> {
-    fn on_start(&mut self, trial: &Trial<'_>) {
+    fn on_start(&mut self, trial: &StepState<'_>) {
         self.inner.on_start(trial);
     }
 
-    fn on_step(&mut self, trial: &Trial<'_>, events: &[Event]) {
+    fn on_step(&mut self, trial: &StepState<'_>, events: &[Event]) {
         if let Some(slot) = self.slot {
             slot.step.store(trial.step_count(), Ordering::Relaxed);
             let cov = (trial.coverage().shared() * 10_000.0).round() as u32;
@@ -69,7 +69,7 @@ impl<O: StepObserver> StepObserver for TickObserver<'_, O> {
         self.inner.on_step(trial, events);
     }
 
-    fn on_finish(&mut self, trial: &Trial<'_>, result: &TrialResult) {
+    fn on_finish(&mut self, trial: &StepState<'_>, result: &TrialResult) {
         self.inner.on_finish(trial, result);
     }
 }
