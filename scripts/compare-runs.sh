@@ -14,9 +14,14 @@
 #   bash scripts/compare-runs.sh main runs/identity            # a refactor changes nothing
 #   bash scripts/compare-runs.sh main runs/fix -- --map maze,tunnels,tunnels_modified,urban \
 #     --seeds 20 --seed-base 100 --strategy mace --log none    # what a fix changes
+# The other files of the run directories — windows.csv, aggregate.csv, comparisons.csv and
+# every figure under plots/ — are compared byte for byte.
 # IGNORE_COLUMNS="a b" leaves more summary.csv columns out of the comparison (a counter whose
 # definition changed on purpose).
-# Exit status: 0 when the compared files are identical, 3 when they differ.
+# REPORT_FROM=DIR also rebuilds the report of the finished experiment in DIR with each build
+# (`mace experiment --report-only` on a copy of DIR) and compares the two docs directories
+# (results.md and every figure, the CFB figures included) byte for byte.
+# Exit status: 0 when every compared file is identical, 3 when one differs.
 # The base revision is exported with `git archive` (the repository is not touched) and built
 # with the working tree's target directory, so only the workspace crates are compiled again.
 set -euo pipefail
@@ -68,7 +73,33 @@ for side in base head; do
 done
 echo "wall time: base ${wall[base]} s, head ${wall[head]} s: head $(python3 -c "print(f'{${wall[base]} / ${wall[head]}:.2f}')")x as fast (one run each, base first)"
 
-python3 - "$out/base" "$out/head" "${IGNORE_COLUMNS:-}" <<'PY'
+same_files=true
+for f in windows.csv aggregate.csv comparisons.csv plots; do
+  if [ -e "$out/base/$f" ] || [ -e "$out/head/$f" ]; then
+    if diff -rq "$out/base/$f" "$out/head/$f" >/dev/null; then
+      echo "$f: identical"
+    else
+      echo "$f: DIFFERENT"; same_files=false
+    fi
+  fi
+done
+if [ -n "${REPORT_FROM:-}" ]; then
+  for side in base head; do
+    echo "== mace experiment --report-only from $REPORT_FROM ($side)"
+    rm -rf "$out/$side-experiment" "$out/$side-docs"
+    cp -r "$REPORT_FROM" "$out/$side-experiment"
+    "$out/mace-$side" experiment --report-only --out "$out/$side-experiment" \
+      --docs "$out/$side-docs" >"$out/$side-report.log" 2>&1
+  done
+  if diff -rq "$out/base-docs" "$out/head-docs" >/dev/null; then
+    echo "report (results.md and its figures): identical"
+  else
+    echo "report (results.md and its figures): DIFFERENT"; same_files=false
+  fi
+fi
+
+status=0
+python3 - "$out/base" "$out/head" "${IGNORE_COLUMNS:-}" <<'PY' || status=$?
 import csv, statistics, sys
 base, head, ignore = sys.argv[1], sys.argv[2], sys.argv[3].split()
 
@@ -125,3 +156,5 @@ for m, s in groups:
     print("  per seed: " + " ".join(f"{k}:{x:+d}" for k, x in zip(seeds, d)))
 sys.exit(0 if same_summary and same_progress else 3)
 PY
+$same_files || exit 3
+exit $status
