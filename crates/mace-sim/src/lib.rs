@@ -5,8 +5,12 @@
 //! advances it with [`Trial::step`], whose documentation lists the phases of a step. A
 //! [`Strategy`] names a registered strategy; its [`StrategyHooks`] are called at those
 //! phases with a [`TrialView`] of the trial (`strategy.rs` explains how to add one). Every
-//! strategy shares default exploration (`explore.rs`). Nothing here reads files: maps and
-//! configs arrive parsed.
+//! strategy shares default exploration (`explore.rs`). A [`StepObserver`] watches a trial
+//! through a read-only [`StepState`]. Nothing here reads files: maps and configs arrive
+//! parsed.
+//!
+//! The modules form layers, each using only those below it (`ARCHITECTURE.md` lists them,
+//! and `tests/layering.rs` keeps the list true).
 
 pub mod batch;
 pub mod config;

@@ -1,5 +1,6 @@
-//! The built-in strategies, one file each, and the registry list that names them. The
-//! order of the list is the registry order: it fixes each strategy's [`crate::Strategy`]
+//! The built-in strategies, one file each, the registry list that names them, and the
+//! registry itself (`registry.rs`: the [`Strategy`] handle, run-time registration). The
+//! order of the list is the registry order: it fixes each strategy's [`Strategy`]
 //! handle and the order of reports, so the paper's three come first, in report order, and a
 //! new strategy goes at the end.
 
