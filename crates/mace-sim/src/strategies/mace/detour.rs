@@ -11,10 +11,13 @@
 use super::log::WindowLog;
 use super::schedule::{is_open, measure_corridors};
 use super::{Variants, is_forced, pair_index};
+use crate::config::SimConfig;
 use crate::explore;
 use crate::observer::Event;
 use crate::robot::{Target, TargetKind};
 use crate::view::{Route, TrialView};
+use crate::workspace::Workspace;
+use mace_core::frontier::Frontier;
 use mace_core::grid::{Belief, Cell};
 use mace_core::orienteering::{RouteKind, SolveOptions, VopInstance};
 
@@ -90,7 +93,7 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
     let t = v.t;
     let p = &v.p;
     let cfg = p.cfg;
-    let ws = &mut v.ws;
+    let ws = &mut *v.ws;
     let r = &mut v.robots[i];
     let belief = &r.belief;
     let free = |k: usize| belief.at(k) == Belief::Free;
@@ -116,17 +119,10 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
         r.windows[j].pursued = true;
         return Some(Route::new(Target { cell: r.pos, kind: TargetKind::CommPoint { teammate: j } }));
     }
-    // Sinks: the corridor cells nearest to the robot.
-    let mut sinks: Vec<(f64, Cell)> = w
-        .corridor
-        .iter()
-        .map(|&c| (ws.robot_field.cells_at(c), c))
-        .filter(|(d, _)| d.is_finite())
-        .collect();
+    let mut sinks = nearest_sinks(&w.corridor, ws);
     if sinks.is_empty() {
         return None;
     }
-    sinks.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     // Variant: a mandatory trip longer than the cap is dropped; the window passes as missed.
     if let Some(fraction) = var.cap_fraction
         && forced
@@ -138,8 +134,73 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
     sinks.truncate(cfg.vop.max_sinks.min(ws.sink_fields.len()));
     r.stats.vop_solves += 1;
 
-    // Candidate frontiers: worth something and reachable to a sink within the budget on
-    // their own; the best by prize.
+    let cands = candidates(ws, free, &sinks, budget, cfg);
+    let nodes = Nodes { robot: r.pos, frontiers: &ws.frontiers, cands: &cands, sinks: &sinks };
+    let (kf, n) = (nodes.kf(), nodes.len());
+    let dist = distances(&nodes, ws, budget);
+    let mut prizes = vec![0.0f64; n];
+    for (slot, &(prize, _)) in cands.iter().enumerate() {
+        prizes[1 + slot] = prize;
+    }
+    let sink_nodes: Vec<usize> = (1 + kf..n).collect();
+    let options = SolveOptions { max_sinks: cfg.vop.max_sinks };
+    let solution =
+        VopInstance::new(dist, 0, sink_nodes, prizes, budget.max(0.0)).ok().and_then(|inst| {
+            ws.vop.plan_detour(&inst, &options, slack + budget.min(0.0)).map(|s| (s, inst))
+        });
+    let (node, kind, length, slack_route) = match solution {
+        Some((s, _)) => {
+            let first = s.first_waypoint();
+            let kind = if first <= kf {
+                TargetKind::Detour { teammate: j }
+            } else {
+                TargetKind::CommPoint { teammate: j }
+            };
+            (first, kind, s.length, s.kind == RouteKind::Slack)
+        }
+        // A mandatory rendezvous goes to the nearest corridor cell whatever the cost.
+        None if forced => (1 + kf, TargetKind::CommPoint { teammate: j }, sinks[0].0, true),
+        None => return None,
+    };
+    let cell = nodes.cell(node);
+    ws.robot_field.path_to(free, cell, &mut ws.path);
+    if ws.path.is_empty() {
+        return None;
+    }
+    r.windows[j].pursued = true;
+    v.events.push(Event::Detour {
+        robot: i,
+        teammate: j,
+        length_cells: length,
+        slack: slack_route,
+    });
+    Some(Route::new(Target { cell, kind }))
+}
+
+/// The sinks of a detour: the cells of `corridor` the robot's field reaches, with their
+/// distance in cells, nearest first (ties by cell).
+fn nearest_sinks(corridor: &[Cell], ws: &Workspace) -> Vec<(f64, Cell)> {
+    let mut sinks: Vec<(f64, Cell)> = corridor
+        .iter()
+        .map(|&c| (ws.robot_field.cells_at(c), c))
+        .filter(|(d, _)| d.is_finite())
+        .collect();
+    sinks.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    sinks
+}
+
+/// Candidate frontiers of a detour, as `(prize, index into ws.frontiers)`: worth something
+/// and reachable to a sink within the budget on their own; the best by prize, at most
+/// `vop.max_frontiers`. With a budget and frontiers it first computes the field of each of
+/// `sinks` into `ws.sink_fields`, bounded by the budget; otherwise there are none and the
+/// sink fields stay as they are.
+fn candidates<F: Fn(usize) -> bool + Copy>(
+    ws: &mut Workspace,
+    free: F,
+    sinks: &[(f64, Cell)],
+    budget: f64,
+    cfg: &SimConfig,
+) -> Vec<(f64, usize)> {
     let shift = cfg.exploration.frontier_weights.alignment;
     let mut cands: Vec<(f64, usize)> = Vec::new();
     if budget > 0.0 && !ws.frontiers.is_empty() {
@@ -163,27 +224,57 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
         cands.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         cands.truncate(cfg.vop.max_frontiers);
     }
-    let (kf, ks) = (cands.len(), sinks.len());
-    let n = 1 + kf + ks;
-    // Node 0 is the robot, 1..=kf frontiers, then the sinks. Robot and sink distances are
-    // exact field values; frontier-to-frontier distances are the best lower bound the fields
-    // give (triangle inequality through the robot and each sink, and the octile distance),
-    // which is exact along a corridor and optimistic around corners — the route is re-solved
-    // after every frontier, and its first leg and last leg are exact.
-    let cell_of = |node: usize| {
-        if node == 0 {
-            r.pos
-        } else if node <= kf {
-            ws.frontiers[cands[node - 1].1].rep
-        } else {
-            sinks[node - 1 - kf].1
-        }
-    };
-    let mut dist = vec![0.0f64; n * n];
-    let mut prizes = vec![0.0f64; n];
-    for (slot, &(prize, _)) in cands.iter().enumerate() {
-        prizes[1 + slot] = prize;
+    cands
+}
+
+/// The nodes of one detour problem: node 0 is the robot, `1..=kf` the candidate frontiers,
+/// then the sinks.
+struct Nodes<'a> {
+    /// The robot's cell.
+    robot: Cell,
+    /// The frontiers [`candidates`] indexes.
+    frontiers: &'a [Frontier],
+    /// The candidate frontiers, `(prize, index into frontiers)`.
+    cands: &'a [(f64, usize)],
+    /// The sinks, `(distance from the robot, cell)`.
+    sinks: &'a [(f64, Cell)],
+}
+
+impl Nodes<'_> {
+    /// `kf`, the number of candidate frontiers.
+    fn kf(&self) -> usize {
+        self.cands.len()
     }
+
+    /// The number of nodes.
+    fn len(&self) -> usize {
+        1 + self.cands.len() + self.sinks.len()
+    }
+
+    /// The cell of `node`.
+    fn cell(&self, node: usize) -> Cell {
+        let kf = self.kf();
+        if node == 0 {
+            self.robot
+        } else if node <= kf {
+            self.frontiers[self.cands[node - 1].1].rep
+        } else {
+            self.sinks[node - 1 - kf].1
+        }
+    }
+}
+
+/// The symmetric distance matrix (row-major, cells) between `nodes`. Robot and sink
+/// distances are exact field values; frontier-to-frontier distances are the best lower
+/// bound the fields give (triangle inequality through the robot and each sink, and the
+/// octile distance), which is exact along a corridor and optimistic around corners — the
+/// route is re-solved after every frontier, and its first leg and last leg are exact. The
+/// sink fields are read only with a positive `budget`, as [`candidates`] left them (it
+/// computes them only when there are frontiers too).
+fn distances(nodes: &Nodes<'_>, ws: &Workspace, budget: f64) -> Vec<f64> {
+    let (kf, ks, n) = (nodes.kf(), nodes.sinks.len(), nodes.len());
+    let cell_of = |node: usize| nodes.cell(node);
+    let mut dist = vec![0.0f64; n * n];
     let field_dist = |a: usize, b: usize| -> f64 {
         // Distance between nodes when one of them is the robot or a sink.
         let (ca, cb) = (cell_of(a), cell_of(b));
@@ -221,37 +312,5 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
             dist[b * n + a] = d;
         }
     }
-    let sink_nodes: Vec<usize> = (1 + kf..n).collect();
-    let options = SolveOptions { max_sinks: cfg.vop.max_sinks };
-    let solution =
-        VopInstance::new(dist, 0, sink_nodes, prizes, budget.max(0.0)).ok().and_then(|inst| {
-            ws.vop.plan_detour(&inst, &options, slack + budget.min(0.0)).map(|s| (s, inst))
-        });
-    let (node, kind, length, slack_route) = match solution {
-        Some((s, _)) => {
-            let first = s.first_waypoint();
-            let kind = if first <= kf {
-                TargetKind::Detour { teammate: j }
-            } else {
-                TargetKind::CommPoint { teammate: j }
-            };
-            (first, kind, s.length, s.kind == RouteKind::Slack)
-        }
-        // A mandatory rendezvous goes to the nearest corridor cell whatever the cost.
-        None if forced => (1 + kf, TargetKind::CommPoint { teammate: j }, sinks[0].0, true),
-        None => return None,
-    };
-    let cell = cell_of(node);
-    ws.robot_field.path_to(free, cell, &mut ws.path);
-    if ws.path.is_empty() {
-        return None;
-    }
-    r.windows[j].pursued = true;
-    v.events.push(Event::Detour {
-        robot: i,
-        teammate: j,
-        length_cells: length,
-        slack: slack_route,
-    });
-    Some(Route::new(Target { cell, kind }))
+    dist
 }
