@@ -4,18 +4,19 @@
 //! anchors snap into the part of the planning graph the pair can reach, and Eq. 5 gives the
 //! pair of communication points between them, whose corridor `C_ij` both robots keep.
 //!
-//! Two variants change this search: `mace-anchor` anchors at the claimed regions,
-//! `mace-frontier` penalises end points far from frontiers ([`frontier_penalty`]).
+//! Two variants change this search: `mace-anchor` anchors at the claimed regions
+//! ([`mace_anchor::region_anchors`]), `mace-frontier` penalises end points far from
+//! frontiers ([`mace_frontier::frontier_penalty`]).
 
 use super::Variants;
 use crate::config::CorridorAnchor;
 use crate::observer::Event;
+use crate::strategies::{mace_anchor, mace_frontier};
 use crate::view::TrialView;
 use mace_core::corridor::{
     CommNeighbourMemo, WeightedPoint, cluster_across_team, corridor_cells,
     solve_comm_points_penalised,
 };
-use mace_core::distance_field::DistanceField;
 use mace_core::grid::{Belief, Cell};
 use mace_core::planning_graph::PlanningGraph;
 
@@ -51,17 +52,12 @@ pub(super) fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize], var: 
     let centroids = match var.anchor {
         CorridorAnchor::Centroid => cluster_across_team(&regions, &anchors, &fallback),
         // Variant: where each robot is going, its claimed region.
-        CorridorAnchor::Region => (0..n)
-            .map(|k| {
-                let c = anchors[k].unwrap_or(fallback[k]);
-                [f64::from(c.x), f64::from(c.y)]
-            })
-            .collect(),
+        CorridorAnchor::Region => mace_anchor::region_anchors(&anchors, &fallback),
     };
     let graph = PlanningGraph::build(&geom, free, v.p.spacing_cells);
     // Variant: end points far from every fused frontier cost more.
     let penalty = var.frontier_weight.and_then(|weight| {
-        frontier_penalty(&graph, &v.ws.frontiers, weight, free, &mut v.ws.aux_field)
+        mace_frontier::frontier_penalty(&graph, &v.ws.frontiers, weight, free, &mut v.ws.aux_field)
     });
     let labels = graph.component_labels();
     // One memo for all pairs: their wavefronts cross largely the same vertices.
@@ -125,28 +121,4 @@ pub(super) fn update_corridors(v: &mut TrialView<'_, '_>, group: &[usize], var: 
         v.robots[b].windows[a].corridor.clone_from(&corridor);
         v.robots[a].windows[b].corridor = corridor;
     }
-}
-
-/// Per vertex of `graph`: `weight` times its path distance (cells, on the belief `free`
-/// describes) to the nearest of `frontiers`; a vertex no frontier reaches gets the largest
-/// finite value. `None` without frontiers.
-fn frontier_penalty(
-    graph: &PlanningGraph,
-    frontiers: &[mace_core::frontier::Frontier],
-    weight: f64,
-    free: impl Fn(usize) -> bool,
-    field: &mut DistanceField,
-) -> Option<Vec<f64>> {
-    if frontiers.is_empty() {
-        return None;
-    }
-    let reps: Vec<Cell> = frontiers.iter().map(|f| f.rep).collect();
-    field.compute(free, &reps, None);
-    let mut pen: Vec<f64> =
-        (0..graph.vertex_count() as u32).map(|v| field.cells_at(graph.cell(v))).collect();
-    let worst = pen.iter().copied().filter(|d| d.is_finite()).fold(0.0, f64::max);
-    for p in &mut pen {
-        *p = weight * if p.is_finite() { *p } else { worst };
-    }
-    Some(pen)
 }

@@ -6,7 +6,8 @@
 //! a mandatory rendezvous, which goes to the nearest corridor cell whatever the cost.
 //!
 //! Two variants change the decision: `mace-partner` skips an unforced window the partner
-//! cannot reach, `mace-cap` drops a mandatory trip that is too long.
+//! cannot reach ([`mace_partner::partner_cannot_make_it`]), `mace-cap` drops a mandatory
+//! trip that is too long ([`mace_cap::exceeds_cap`]).
 
 use super::log::WindowLog;
 use super::schedule::{is_open, measure_corridors};
@@ -15,6 +16,7 @@ use crate::config::SimConfig;
 use crate::explore;
 use crate::observer::Event;
 use crate::robot::{Target, TargetKind};
+use crate::strategies::{mace_cap, mace_partner};
 use crate::view::{Route, TrialView};
 use crate::workspace::Workspace;
 use mace_core::frontier::Frontier;
@@ -101,17 +103,13 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
     let w = &r.windows[j];
     let budget = (w.t_c as f64 - t as f64) * p.speed_cells;
     let slack = cfg.windows.slack_steps as f64 * p.speed_cells;
-    // Variant: an unforced window is pursued only if the partner, from where its last known
-    // plan sends it, could also reach the corridor in time (a straight-line lower bound, so
-    // only a partner that surely cannot make it is ruled out).
-    if var.partner_aware && !forced {
-        let partner = r.plans.get(j).and_then(|p| p.frontier.or(p.region));
-        if let Some(at) = partner {
-            let d = w.corridor.iter().map(|&c| at.octile_cells(c)).fold(f64::INFINITY, f64::min);
-            if d > budget + slack {
-                return None;
-            }
-        }
+    // Variant: an unforced window is pursued only if the partner could also reach the
+    // corridor in time.
+    if var.partner_aware
+        && !forced
+        && mace_partner::partner_cannot_make_it(&r.plans, j, &w.corridor, budget, slack)
+    {
+        return None;
     }
     if w.corridor.contains(&r.pos) {
         ws.path.clear();
@@ -126,7 +124,7 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
     // Variant: a mandatory trip longer than the cap is dropped; the window passes as missed.
     if let Some(fraction) = var.cap_fraction
         && forced
-        && sinks[0].0 / p.speed_cells > fraction * cfg.windows.interval_steps as f64
+        && mace_cap::exceeds_cap(sinks[0].0, p.speed_cells, fraction, cfg)
     {
         r.windows[j].dropped = true;
         return None;

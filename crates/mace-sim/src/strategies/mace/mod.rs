@@ -29,7 +29,9 @@
 //! - [`detour`]: planning, the orienteering detour decision (Sec. IV-C);
 //! - [`log`]: the window records, which no decision reads.
 //!
-//! The variants' mechanisms sit where they change the paper's, switched by [`Variants`].
+//! The variants' mechanisms live in the variants' own files next to their registry entries
+//! (`mace_anchor.rs`, `mace_partner.rs`, `mace_frontier.rs`, `mace_cap.rs`, and the
+//! combination `mace_adaptive.rs`); the core calls them where a [`Variants`] switch is on.
 
 mod corridors;
 mod detour;
@@ -79,7 +81,8 @@ impl Mace {
 }
 
 /// The variant mechanisms of one MACE trial (`docs/strategies.md`); the tests'
-/// `Variants::PAPER` has them all off.
+/// `Variants::PAPER` has them all off. Each variant's file adds the constructor that turns
+/// its mechanism on ([`Variants::anchored`] in `mace_anchor.rs`, and so on).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Variants {
     /// Corridor anchors: the paper's aggregate centroids, or the claimed regions.
@@ -110,35 +113,6 @@ impl Variants {
             frontier_weight: v.frontier_preference.then_some(v.frontier_weight),
             cap_fraction: v.cap_trips.then_some(v.cap_fraction),
         }
-    }
-
-    /// [`Self::from_config`] with corridor anchors at the claimed regions.
-    pub fn anchored(v: &VariantConfig) -> Self {
-        Variants { anchor: CorridorAnchor::Region, ..Self::from_config(v) }
-    }
-
-    /// [`Self::from_config`] with partner-aware pursuit.
-    pub fn partner_aware(v: &VariantConfig) -> Self {
-        Variants { partner_aware: true, ..Self::from_config(v) }
-    }
-
-    /// [`Self::from_config`] with productive meeting points.
-    pub fn frontier_preferring(v: &VariantConfig) -> Self {
-        Variants { frontier_weight: Some(v.frontier_weight), ..Self::from_config(v) }
-    }
-
-    /// [`Self::from_config`] with capped mandatory trips.
-    pub fn capped(v: &VariantConfig) -> Self {
-        Variants { cap_fraction: Some(v.cap_fraction), ..Self::from_config(v) }
-    }
-
-    /// `mace-adaptive`: the combination chosen on the tuning seeds 100–119
-    /// (`docs/tuning.md`, "MACE variants"): of the single mechanisms and the combinations
-    /// tried, partner-aware pursuit alone had the lowest mean change in finish time against
-    /// the paper's MACE over the four shipped maps; adding frontier-preferring corridors,
-    /// region anchors or the cap made that mean worse. The other mechanisms follow `v`.
-    pub fn adaptive(v: &VariantConfig) -> Self {
-        Self::partner_aware(v)
     }
 }
 
