@@ -7,7 +7,7 @@
 //! raster as a base64 PNG `<image>` under vector edges, so a 600 × 500 map does not become
 //! 300 000 rectangles.
 
-use super::{Figure, Target, draw_err, encode_png, text, text_nudge_px, write_figure};
+use super::{Figure, Target, draw_err, encode_png, text, text_nudge_px, write_plot};
 use crate::render::{OCCUPIED_RGB, truth_to_rgb, truth_to_rgb_shrunk};
 use anyhow::Context as _;
 use base64::Engine as _;
@@ -68,7 +68,7 @@ pub fn write_cfb_map_plot(
     stem: &str,
     input: &CfbMapInput<'_>,
 ) -> anyhow::Result<Vec<PathBuf>> {
-    write_figure(out_dir, stem, &MapFigure::new(input)?)
+    write_plot(out_dir, stem, &MapFigure::new(input)?)
 }
 
 /// One point of Fig. 6.
@@ -89,18 +89,6 @@ pub struct CfbScatterInput {
     pub title: String,
     /// One point per map.
     pub points: Vec<CfbScatterPoint>,
-}
-
-/// Draws Fig. 6 and writes `<out_dir>/<stem>.png` and `.svg`; returns the paths.
-///
-/// # Errors
-/// When a file cannot be written or drawing fails.
-pub fn write_cfb_scatter_plot(
-    out_dir: &Path,
-    stem: &str,
-    input: &CfbScatterInput,
-) -> anyhow::Result<Vec<PathBuf>> {
-    write_figure(out_dir, stem, input)
 }
 
 // ---------------------------------------------------------------------------------------

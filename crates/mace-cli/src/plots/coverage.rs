@@ -10,12 +10,11 @@
 
 use super::{
     Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
-    step_tick_label, strategy_colours, text, write_figure,
+    step_tick_label, strategy_colours, text,
 };
 use crate::stats::CoverageBand;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
 
 /// Suggested file stem: `coverage.png` / `coverage.svg` (add the map name when a run covers
 /// several maps, e.g. `coverage_maze`).
@@ -31,18 +30,6 @@ pub struct CoveragePlotInput {
     /// Seconds per step (the map's `step_duration_s`), shown with the axis unit; `None`
     /// leaves it out.
     pub step_s: Option<f64>,
-}
-
-/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
-///
-/// # Errors
-/// When a file cannot be written or drawing fails.
-pub fn write_coverage_plot(
-    out_dir: &Path,
-    stem: &str,
-    input: &CoveragePlotInput,
-) -> anyhow::Result<Vec<PathBuf>> {
-    write_figure(out_dir, stem, input)
 }
 
 const TITLE_PX: u32 = 56;

@@ -6,13 +6,12 @@
 
 use super::{
     Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
-    step_tick_label, strategy_colours, text, text_nudge_px, write_figure,
+    step_tick_label, strategy_colours, text, text_nudge_px,
 };
 use crate::stats::{FinishStats, fmt_steps};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::path::{Path, PathBuf};
 
 /// Suggested file stem: `finish_steps.png` / `finish_steps.svg` (add the map name when a
 /// run covers several maps, e.g. `finish_steps_maze`).
@@ -28,18 +27,6 @@ pub struct FinishPlotInput {
     /// Seconds per step (the map's `step_duration_s`), shown with the axis unit; `None`
     /// leaves it out.
     pub step_s: Option<f64>,
-}
-
-/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
-///
-/// # Errors
-/// When a file cannot be written or drawing fails.
-pub fn write_finish_plot(
-    out_dir: &Path,
-    stem: &str,
-    input: &FinishPlotInput,
-) -> anyhow::Result<Vec<PathBuf>> {
-    write_figure(out_dir, stem, input)
 }
 
 const TITLE_PX: u32 = 56;

@@ -3,13 +3,13 @@
 //! of numbers the caller fills from its trial results; this module computes no statistics
 //! (see [`crate::stats`]) and decides no file names beyond `<stem>.png` / `<stem>.svg`.
 //!
-//! | figure | function | suggested stem |
+//! | figure | input, written by | suggested stem |
 //! |---|---|---|
-//! | Fig. 3, finish steps per strategy (all / worst 25%) | [`write_finish_plot`] | [`FINISH_STEM`] |
-//! | Fig. 4, global and shared coverage over time | [`write_coverage_plot`] | [`COVERAGE_STEM`] |
-//! | Fig. 5, top-5% CFB edges on the map | [`write_cfb_map_plot`] | [`CFB_MAP_STEM`] |
-//! | Fig. 6, top-5% CFB mean against `P_encounter` | [`write_cfb_scatter_plot`] | [`CFB_SCATTER_STEM`] |
-//! | window outcomes per strategy (pursued by none / some / all × met / missed) | [`write_window_plot`] | [`WINDOWS_STEM`] |
+//! | Fig. 3, finish steps per strategy (all / worst 25%) | [`FinishPlotInput`], [`write_plot`] | [`FINISH_STEM`] |
+//! | Fig. 4, global and shared coverage over time | [`CoveragePlotInput`], [`write_plot`] | [`COVERAGE_STEM`] |
+//! | Fig. 5, top-5% CFB edges on the map | [`CfbMapInput`], [`write_cfb_map_plot`] | [`CFB_MAP_STEM`] |
+//! | Fig. 6, top-5% CFB mean against `P_encounter` | [`CfbScatterInput`], [`write_plot`] | [`CFB_SCATTER_STEM`] |
+//! | window outcomes per strategy (pursued by none / some / all × met / missed) | [`WindowPlotInput`], [`write_plot`] | [`WINDOWS_STEM`] |
 //!
 //! Every figure says on itself what its marks mean (markers, whiskers, bands) and the unit
 //! of its axes; step axes carry whole-step ticks only ([`step_tick_label`]).
@@ -24,11 +24,11 @@ mod windows;
 
 pub use cfb::{
     CFB_MAP_STEM, CFB_SCATTER_STEM, CfbEdge, CfbMapInput, CfbScatterInput, CfbScatterPoint,
-    write_cfb_map_plot, write_cfb_scatter_plot,
+    write_cfb_map_plot,
 };
-pub use coverage::{COVERAGE_STEM, CoveragePlotInput, write_coverage_plot};
-pub use finish::{FINISH_STEM, FinishPlotInput, write_finish_plot};
-pub use windows::{WINDOWS_STEM, WindowBarGroup, WindowPlotInput, write_window_plot};
+pub use coverage::{COVERAGE_STEM, CoveragePlotInput};
+pub use finish::{FINISH_STEM, FinishPlotInput};
+pub use windows::{WINDOWS_STEM, WindowBarGroup, WindowPlotInput};
 
 use anyhow::Context as _;
 use image::RgbImage;
@@ -40,13 +40,15 @@ use std::path::{Path, PathBuf};
 /// Which backend a [`Figure`] is being drawn on, for the few things the two cannot share
 /// (an embedded raster image: the bitmap blits it, the SVG gets an `<image>` element).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Target {
+pub enum Target {
+    /// A PNG's pixel buffer.
     Bitmap,
+    /// SVG text.
     Svg,
 }
 
 /// One figure, drawable on any plotters backend.
-trait Figure {
+pub trait Figure {
     /// Canvas size in pixels (SVG user units).
     fn size_px(&self) -> (u32, u32);
 
@@ -101,9 +103,12 @@ fn encode_png(img: &RgbImage) -> anyhow::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// Writes `<out_dir>/<stem>.png` and `<out_dir>/<stem>.svg` (creating `out_dir`) and returns
-/// their paths, PNG first.
-fn write_figure(out_dir: &Path, stem: &str, fig: &impl Figure) -> anyhow::Result<Vec<PathBuf>> {
+/// Draws `fig` and writes `<out_dir>/<stem>.png` and `<out_dir>/<stem>.svg` (creating
+/// `out_dir`); returns their paths, PNG first.
+///
+/// # Errors
+/// When a file cannot be written or drawing fails; the error names the path.
+pub fn write_plot(out_dir: &Path, stem: &str, fig: &impl Figure) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("creating directory {}", out_dir.display()))?;
     let png_path = out_dir.join(format!("{stem}.png"));
@@ -284,14 +289,11 @@ mod tests {
             }],
         };
         let mut written = Vec::new();
-        written.extend(write_finish_plot(&dir, FINISH_STEM, &finish::tests::sample("m")).unwrap());
-        written.extend(
-            write_coverage_plot(&dir, COVERAGE_STEM, &coverage::tests::sample("m")).unwrap(),
-        );
+        written.extend(write_plot(&dir, FINISH_STEM, &finish::tests::sample("m")).unwrap());
+        written.extend(write_plot(&dir, COVERAGE_STEM, &coverage::tests::sample("m")).unwrap());
         written.extend(write_cfb_map_plot(&dir, CFB_MAP_STEM, &map).unwrap());
-        written.extend(write_cfb_scatter_plot(&dir, CFB_SCATTER_STEM, &scatter).unwrap());
-        written
-            .extend(write_window_plot(&dir, WINDOWS_STEM, &windows::tests::sample("m")).unwrap());
+        written.extend(write_plot(&dir, CFB_SCATTER_STEM, &scatter).unwrap());
+        written.extend(write_plot(&dir, WINDOWS_STEM, &windows::tests::sample("m")).unwrap());
         let names: Vec<String> =
             written.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
         assert_eq!(
@@ -325,7 +327,7 @@ mod tests {
     fn unwritable_directory_is_an_error_naming_it() {
         let file = std::env::temp_dir().join(format!("mace-plots-file-{}", std::process::id()));
         std::fs::write(&file, b"not a directory").unwrap();
-        let err = write_finish_plot(&file, "x", &finish::tests::sample("m")).unwrap_err();
+        let err = write_plot(&file, "x", &finish::tests::sample("m")).unwrap_err();
         assert!(format!("{err:#}").contains(&file.display().to_string()), "{err:#}");
         std::fs::remove_file(&file).unwrap();
     }

@@ -6,12 +6,10 @@
 
 use super::{
     Figure, Target, draw_err, draw_notes, draw_title, strategy_colours, text, text_nudge_px,
-    write_figure,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::path::{Path, PathBuf};
 
 /// Suggested file stem: `windows_<map>.png` / `.svg`.
 pub const WINDOWS_STEM: &str = "windows";
@@ -36,18 +34,6 @@ pub struct WindowPlotInput {
     pub map: String,
     /// One group per strategy (and kind), left to right.
     pub groups: Vec<WindowBarGroup>,
-}
-
-/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
-///
-/// # Errors
-/// When a file cannot be written or drawing fails.
-pub fn write_window_plot(
-    out_dir: &Path,
-    stem: &str,
-    input: &WindowPlotInput,
-) -> anyhow::Result<Vec<PathBuf>> {
-    write_figure(out_dir, stem, input)
 }
 
 const TITLE_PX: u32 = 56;

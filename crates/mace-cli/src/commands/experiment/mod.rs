@@ -313,7 +313,7 @@ fn analyse_maps(manifest: &Manifest, fig_dir: &Path) -> anyhow::Result<Vec<Conne
             })
             .collect(),
     };
-    let files = plots::write_cfb_scatter_plot(fig_dir, plots::CFB_SCATTER_STEM, &scatter)?;
+    let files = plots::write_plot(fig_dir, plots::CFB_SCATTER_STEM, &scatter)?;
     remove_svgs(&files);
     Ok(found)
 }

@@ -541,11 +541,7 @@ pub fn write_plots_into(
             strategies: m.strategies.iter().map(|(s, f)| (label(*s).to_string(), *f)).collect(),
             step_s,
         };
-        written.extend(plots::write_finish_plot(
-            plots_dir,
-            &format!("{FINISH_STEM}_{}", m.map),
-            &finish,
-        )?);
+        written.extend(plots::write_plot(plots_dir, &format!("{FINISH_STEM}_{}", m.map), &finish)?);
         let series = m
             .strategies
             .iter()
@@ -554,7 +550,7 @@ pub fn write_plots_into(
             .filter(|(_, band)| !band.is_empty())
             .collect();
         let coverage = CoveragePlotInput { map: m.map.clone(), series, step_s };
-        written.extend(plots::write_coverage_plot(
+        written.extend(plots::write_plot(
             plots_dir,
             &format!("{COVERAGE_STEM}_{}", m.map),
             &coverage,
@@ -563,7 +559,7 @@ pub fn write_plots_into(
             let summaries = w.summaries(&m.map, inputs.strategies, records);
             if !summaries.is_empty() {
                 let input = window_plot_input(&m.map, &summaries);
-                written.extend(plots::write_window_plot(
+                written.extend(plots::write_plot(
                     plots_dir,
                     &format!("{WINDOWS_STEM}_{}", m.map),
                     &input,
