@@ -7,13 +7,13 @@
 //! raster as a base64 PNG `<image>` under vector edges, so a 600 × 500 map does not become
 //! 300 000 rectangles.
 
-use super::{Figure, Target, draw_err, encode_png, text, text_nudge_px, write_plot};
+use super::frame::{Area, Axis, Canvas, ChartFrame, Frame, TITLE_PX, draw_text, text, text_size};
+use super::{Figure, Target, draw_err, encode_png, write_plot};
 use crate::render::{OCCUPIED_RGB, truth_to_rgb, truth_to_rgb_shrunk};
 use anyhow::Context as _;
 use base64::Engine as _;
 use image::{Rgb, RgbImage};
 use mace_core::{Cell, TruthGrid};
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
@@ -160,7 +160,6 @@ const WALL_RGB: Rgb<u8> = Rgb([150, 150, 150]);
 const PLACEHOLDER: RGBColor = RGBColor(1, 2, 3);
 const PLACEHOLDER_HEX: &str = "#010203";
 
-const TITLE_PX: u32 = 56;
 const MARGIN_PX: u32 = 24;
 /// Gap between the map and the colour bar.
 const BAR_GAP_PX: u32 = 28;
@@ -210,12 +209,10 @@ impl<'a> MapFigure<'a> {
             .collect();
         // The canvas is sized before drawing, so the labels are measured here.
         super::fonts::ensure_registered()?;
-        let font = text(BAR_LABEL_SIZE).font;
+        let style = text(BAR_LABEL_SIZE);
         let mut bar_label_w = 0;
         for label in &bar_labels {
-            let (w, _) =
-                font.box_size(label).map_err(|e| anyhow::anyhow!("measuring text: {e}"))?;
-            bar_label_w = bar_label_w.max(w);
+            bar_label_w = bar_label_w.max(text_size(&style, label)?.0);
         }
         Ok(MapFigure { input, raster, px_per_cell, range, bar_labels, bar_label_w })
     }
@@ -240,26 +237,18 @@ impl<'a> MapFigure<'a> {
 }
 
 impl Figure for MapFigure<'_> {
-    fn size_px(&self) -> (u32, u32) {
+    fn frame(&self) -> Frame {
         let (w, h) = self.raster.dimensions();
         let bar_area = BAR_GAP_PX + BAR_W_PX + BAR_LABEL_GAP_PX + self.bar_label_w + BAR_CAPTION_PX;
-        ((MARGIN_PX + w + bar_area + MARGIN_PX).max(560), (TITLE_PX + h + MARGIN_PX).max(360))
+        let size =
+            ((MARGIN_PX + w + bar_area + MARGIN_PX).max(560), (TITLE_PX + h + MARGIN_PX).max(360));
+        Frame::new(size)
+            .map_title("Top 5% current-flow betweenness edges", &self.input.map)
+            .title_size(26.0)
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()> {
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (canvas_w, _) = self.size_px();
-        if !self.input.map.is_empty() {
-            let style = text(26.0).pos(Pos::new(HPos::Center, VPos::Center));
-            let label = format!("Top 5% current-flow betweenness edges: {}", self.input.map);
-            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 26.0, VPos::Center);
-            root.draw(&Text::new(label, (canvas_w as i32 / 2, y), style)).map_err(draw_err)?;
-        }
-
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()> {
+        let (root, target) = (&canvas.root, canvas.target);
         let (x0, y0) = self.map_origin();
         let (w, h) = self.raster.dimensions();
         match target {
@@ -313,7 +302,7 @@ impl MapFigure<'_> {
     /// (bottom) to `hi` (top), five tick labels and a rotated caption.
     fn draw_colour_bar<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        root: &Area<DB>,
         target: Target,
         (x, y): (i32, i32),
         map_h: u32,
@@ -339,8 +328,7 @@ impl MapFigure<'_> {
             let ty = y + bar_h - bar_h * k as i32 / 4;
             let tick = [(x + BAR_W_PX as i32, ty), (x + BAR_W_PX as i32 + 5, ty)];
             root.draw(&PathElement::new(tick.to_vec(), BLACK)).map_err(draw_err)?;
-            let at = (label_x, ty + text_nudge_px(target, BAR_LABEL_SIZE, VPos::Center));
-            root.draw(&Text::new(label.as_str(), at, style.clone())).map_err(draw_err)?;
+            draw_text(root, target, label, (label_x, ty), &style)?;
         }
         let caption = text(18.0)
             .transform(FontTransform::Rotate270)
@@ -358,25 +346,12 @@ impl MapFigure<'_> {
 const SCATTER_GREEN: RGBColor = RGBColor(0, 140, 70);
 
 impl Figure for CfbScatterInput {
-    fn size_px(&self) -> (u32, u32) {
-        (820, 640)
+    fn frame(&self) -> Frame {
+        Frame::new((820, 640)).title(self.title.as_str()).title_size(24.0)
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()> {
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (w, _) = self.size_px();
-        let (title, body) = root.split_vertically(TITLE_PX);
-        if !self.title.is_empty() {
-            let style = text(24.0).pos(Pos::new(HPos::Center, VPos::Center));
-            let y = TITLE_PX as i32 / 2 + text_nudge_px(target, 24.0, VPos::Center);
-            title
-                .draw(&Text::new(self.title.as_str(), (w as i32 / 2, y), style))
-                .map_err(draw_err)?;
-        }
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()> {
+        let (root, target) = (&canvas.root, canvas.target);
         let finite: Vec<&CfbScatterPoint> = self
             .points
             .iter()
@@ -385,29 +360,12 @@ impl Figure for CfbScatterInput {
         let x_range = padded_range(finite.iter().map(|p| p.p_encounter));
         let y_range = padded_range(finite.iter().map(|p| p.cfb_top5_mean));
         let (xd, yd) = (tick_decimals(x_range.1 - x_range.0), tick_decimals(y_range.1 - y_range.0));
-        let mut chart = ChartBuilder::on(&body)
-            .margin_left(14)
-            .margin_right(30)
-            .margin_top(10)
-            .margin_bottom(10)
-            .x_label_area_size(70)
-            .y_label_area_size(90)
-            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-            .map_err(draw_err)?;
-        chart
-            .configure_mesh()
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|x: &f64| format!("{x:.xd$}"))
-            .y_label_formatter(&|y: &f64| format!("{y:.yd$}"))
-            .x_desc("P_encounter")
-            .y_desc("top-5% CFB mean")
-            .label_style(text(18.0))
-            .axis_desc_style(text(20.0))
-            .bold_line_style(RGBColor(215, 215, 215))
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(draw_err)?;
+        let mut chart = ChartFrame::new((10, 30, 10), (70, 90)).grid(215).desc_size(20.0).draw(
+            &canvas.body,
+            Axis::new(x_range.0..x_range.1, 6, &|x: &f64| format!("{x:.xd$}")).desc("P_encounter"),
+            Axis::new(y_range.0..y_range.1, 6, &|y: &f64| format!("{y:.yd$}"))
+                .desc("top-5% CFB mean"),
+        )?;
 
         // Both metrics grow where chance meetings are likelier; the paper marks that
         // direction with green arrows along the axes.
@@ -420,8 +378,7 @@ impl Figure for CfbScatterInput {
         let ya = (px.start - 76, py.start + 160);
         draw_arrow(root, ya, (ya.0, py.start), arrow)?;
         let note = text(16.0).color(&SCATTER_GREEN).pos(Pos::new(HPos::Right, VPos::Center));
-        let at = (xa.0 - 8, xa.1 + text_nudge_px(target, 16.0, VPos::Center));
-        root.draw(&Text::new("better for opportunistic", at, note)).map_err(draw_err)?;
+        draw_text(root, target, "better for opportunistic", (xa.0 - 8, xa.1), &note)?;
         let note_up = text(16.0)
             .color(&SCATTER_GREEN)
             .transform(FontTransform::Rotate270)
@@ -443,14 +400,12 @@ impl Figure for CfbScatterInput {
         let mut placed: Vec<Boxed> =
             centres.iter().map(|&(x, y)| (x - 8, y - 8, x + 8, y + 8)).collect();
         for (p, &(cx, cy)) in finite.iter().zip(&centres) {
-            let (tw, th) =
-                label_style.font.box_size(&p.label).map_err(|e| anyhow::anyhow!("{e}"))?;
+            let (tw, th) = text_size(&label_style, &p.label)?;
             let (tw, th) = (tw as i32, th as i32);
             let spot = place_label((cx, cy), (tw, th), (&px, &py), &placed);
             placed.push(spot);
             let style = label_style.clone().pos(Pos::new(HPos::Left, VPos::Top));
-            let at = (spot.0, spot.1 + text_nudge_px(target, 18.0, VPos::Top));
-            root.draw(&Text::new(p.label.as_str(), at, style)).map_err(draw_err)?;
+            draw_text(root, target, &p.label, (spot.0, spot.1), &style)?;
         }
         Ok(())
     }
@@ -506,7 +461,7 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// A straight arrow from `from` to `to` with a filled head at `to`.
 fn draw_arrow<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+    root: &Area<DB>,
     from: (i32, i32),
     to: (i32, i32),
     style: ShapeStyle,

@@ -8,12 +8,11 @@
 //! [`crate::stats::CoverageBand`]; a `progress.csv` with a step-0 row starts the curves at
 //! 0, one without it (older runs) at the first sample.
 
+use super::frame::{Area, Axis, Canvas, ChartFrame, Frame, text};
 use super::{
-    Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
-    step_tick_label, strategy_colours, text,
+    Figure, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
 };
 use crate::stats::CoverageBand;
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Suggested file stem: `coverage.png` / `coverage.svg` (add the map name when a run covers
@@ -32,7 +31,6 @@ pub struct CoveragePlotInput {
     pub step_s: Option<f64>,
 }
 
-const TITLE_PX: u32 = 56;
 const FOOTNOTE_PX: u32 = 52;
 
 /// How close (coverage fraction) every mean curve must be to its final value for the time
@@ -45,24 +43,14 @@ pub const SETTLED_TOL: f64 = 0.005;
 const MAX_POINTS: usize = 560;
 
 impl Figure for CoveragePlotInput {
-    fn size_px(&self) -> (u32, u32) {
-        (960, 900)
+    fn frame(&self) -> Frame {
+        Frame::new((960, 900)).map_title("Coverage over time", &self.map).footnote(FOOTNOTE_PX)
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()> {
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (_, h) = self.size_px();
-        let (title, body) = root.split_vertically(TITLE_PX);
-        if !self.map.is_empty() {
-            draw_title(&title, target, &format!("Coverage over time: {}", self.map), 28.0)?;
-        }
-        let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
-        let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
-        let colours = strategy_colours(&self.series.iter().map(|(n, _)| n).collect::<Vec<_>>());
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()> {
+        let (_, panels_h) = canvas.body.dim_in_pixel();
+        let (upper, lower) = canvas.body.split_vertically(panels_h / 2);
+        let colours = strategy_colours(self.series.iter().map(|(n, _)| n));
         let last_step = self.series.iter().filter_map(|(_, b)| b.steps.last()).max().copied();
         let end = settled_step(&self.series).unwrap_or(1).max(1);
         let x_desc = format!("time (steps{})", seconds_per_step(self.step_s));
@@ -97,7 +85,7 @@ impl Figure for CoveragePlotInput {
                 100.0 * SETTLED_TOL
             ));
         }
-        draw_notes(&footnote, target, &notes)
+        canvas.notes(&notes)
     }
 }
 
@@ -139,7 +127,7 @@ fn sample_indices(len: usize, max: usize) -> Vec<usize> {
 
 #[allow(clippy::type_complexity)]
 fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+    area: &Area<DB>,
     caption: &str,
     y_desc: &str,
     axes: &Axes<'_>,
@@ -147,31 +135,13 @@ fn draw_panel<DB: DrawingBackend>(
     colours: &[RGBColor],
     pick: impl Fn(&CoverageBand) -> (&Vec<f64>, &Vec<f64>),
 ) -> anyhow::Result<()> {
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, text(22.0))
-        .margin_left(14)
-        .margin_right(30)
-        .margin_top(4)
-        .margin_bottom(6)
-        .x_label_area_size(52)
-        .y_label_area_size(70)
+    let x_ticks = step_tick_count(axes.x_max, 8);
+    let mut chart = ChartFrame::new((4, 30, 6), (52, 70)).caption(caption).draw(
+        area,
+        Axis::new(0.0..axes.x_max, x_ticks, &step_tick_label).desc(axes.x_desc),
         // A little headroom so a curve at 1.0 is not hidden under the frame.
-        .build_cartesian_2d(0.0..axes.x_max, 0.0..1.02)
-        .map_err(draw_err)?;
-    chart
-        .configure_mesh()
-        .x_labels(step_tick_count(axes.x_max, 8))
-        .y_labels(6)
-        .x_label_formatter(&step_tick_label)
-        .y_label_formatter(&|y: &f64| format!("{y:.1}"))
-        .x_desc(axes.x_desc)
-        .y_desc(y_desc)
-        .label_style(text(18.0))
-        .axis_desc_style(text(18.0))
-        .bold_line_style(RGBColor(210, 210, 210))
-        .light_line_style(WHITE)
-        .draw()
-        .map_err(draw_err)?;
+        Axis::new(0.0..1.02, 6, &|y: &f64| format!("{y:.1}")).desc(y_desc),
+    )?;
 
     // Only the samples on the axis are drawn (the axis ends at a sampled step).
     let shown = |band: &CoverageBand| -> Vec<usize> {
@@ -222,6 +192,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
+    use super::super::frame::TITLE_PX;
     use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
     use super::*;
 

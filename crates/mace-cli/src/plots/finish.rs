@@ -4,12 +4,11 @@
 //! overall maximum). The footnote says so on the figure; the value next to each marker is
 //! rounded like the tables ([`crate::stats::fmt_steps`]).
 
+use super::frame::{Area, Axis, Canvas, ChartFrame, Frame, draw_empty_note, text, text_nudge_px};
 use super::{
-    Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
-    step_tick_label, strategy_colours, text, text_nudge_px,
+    Figure, Target, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
 };
 use crate::stats::{FinishStats, fmt_steps};
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -29,35 +28,26 @@ pub struct FinishPlotInput {
     pub step_s: Option<f64>,
 }
 
-const TITLE_PX: u32 = 56;
 const FOOTNOTE_PX: u32 = 52;
 
 impl Figure for FinishPlotInput {
-    fn size_px(&self) -> (u32, u32) {
+    fn frame(&self) -> Frame {
         let k = self.strategies.len() as u32;
-        (560 + 130 * k.max(1), 900)
+        Frame::new((560 + 130 * k.max(1), 900))
+            .map_title("Exploration finish time", &self.map)
+            .footnote(FOOTNOTE_PX)
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()> {
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (_, h) = self.size_px();
-        let (title, body) = root.split_vertically(TITLE_PX);
-        if !self.map.is_empty() {
-            draw_title(&title, target, &format!("Exploration finish time: {}", self.map), 28.0)?;
-        }
-        let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
-        let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()> {
+        let (_, panels_h) = canvas.body.dim_in_pixel();
+        let (upper, lower) = canvas.body.split_vertically(panels_h / 2);
 
         let names: Vec<String> = self
             .strategies
             .iter()
             .map(|(name, s)| if s.n_finished < s.n { format!("{name}*") } else { name.clone() })
             .collect();
-        let colours = strategy_colours(&self.strategies.iter().map(|(n, _)| n).collect::<Vec<_>>());
+        let colours = strategy_colours(self.strategies.iter().map(|(n, _)| n));
         let all: Vec<Whisker> = self
             .strategies
             .iter()
@@ -70,9 +60,9 @@ impl Figure for FinishPlotInput {
             .collect();
         let y_desc = format!("finish time (steps{})", seconds_per_step(self.step_s));
         let all_caption = panel_caption("All trials", self, |s| s.n);
-        draw_panel(&upper, target, &all_caption, &y_desc, &names, &colours, &all)?;
+        draw_panel(&upper, canvas.target, &all_caption, &y_desc, &names, &colours, &all)?;
         let worst_caption = panel_caption("Worst 25% of trials", self, |s| s.worst25_n);
-        draw_panel(&lower, target, &worst_caption, &y_desc, &names, &colours, &worst)?;
+        draw_panel(&lower, canvas.target, &worst_caption, &y_desc, &names, &colours, &worst)?;
 
         let mut notes = vec![
             "Marker and value: mean. Whiskers: min to max (top); lowest to highest of the worst 25% (bottom).",
@@ -80,7 +70,7 @@ impl Figure for FinishPlotInput {
         if self.strategies.iter().any(|(_, s)| s.n_finished < s.n) {
             notes.push("* includes trials that did not finish, counted at their last step");
         }
-        draw_notes(&footnote, target, &notes)
+        canvas.notes(&notes)
     }
 }
 
@@ -103,7 +93,7 @@ struct Whisker {
 }
 
 fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+    area: &Area<DB>,
     target: Target,
     caption: &str,
     y_desc: &str,
@@ -124,16 +114,6 @@ fn draw_panel<DB: DrawingBackend>(
         (0.0, 1.0)
     };
     let x_range = -0.5..(k.max(1) as f64 - 0.5);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, text(22.0))
-        .margin_left(14)
-        .margin_right(28)
-        .margin_top(4)
-        .margin_bottom(4)
-        .x_label_area_size(42)
-        .y_label_area_size(76)
-        .build_cartesian_2d(x_range, y0..y1)
-        .map_err(draw_err)?;
     // Strategy names sit under integer positions; plotters asks for labels at "nice" points,
     // which for a range of `k` units and at most `k + 1` labels are exactly the integers.
     let label_for = |x: &f64| {
@@ -144,27 +124,15 @@ fn draw_panel<DB: DrawingBackend>(
             String::new()
         }
     };
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(k + 1)
-        .x_label_formatter(&label_for)
-        .y_labels(step_tick_count(y1 - y0, 6))
-        .y_label_formatter(&step_tick_label)
-        .y_desc(y_desc)
-        .label_style(text(18.0))
-        .axis_desc_style(text(18.0))
-        .bold_line_style(RGBColor(200, 200, 200))
-        .light_line_style(WHITE)
-        .draw()
-        .map_err(draw_err)?;
+    let frame = ChartFrame::new((4, 28, 4), (42, 76)).caption(caption).grid(200).categories();
+    let mut chart = frame.draw(
+        area,
+        Axis::new(x_range, k + 1, &label_for),
+        Axis::new(y0..y1, step_tick_count(y1 - y0, 6), &step_tick_label).desc(y_desc),
+    )?;
 
     if k == 0 {
-        let style = text(18.0).pos(Pos::new(HPos::Center, VPos::Center));
-        chart
-            .draw_series([Text::new("no trials", (0.0, (y0 + y1) / 2.0), style)])
-            .map_err(draw_err)?;
-        return Ok(());
+        return draw_empty_note(&mut chart, "no trials", (0.0, (y0 + y1) / 2.0));
     }
     for (i, (v, &colour)) in values.iter().zip(colours).enumerate() {
         if !v.mean.is_finite() {
@@ -195,6 +163,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
+    use super::super::frame::TITLE_PX;
     use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
     use super::*;
 

@@ -11,8 +11,10 @@
 //! | Fig. 6, top-5% CFB mean against `P_encounter` | [`CfbScatterInput`], [`write_plot`] | [`CFB_SCATTER_STEM`] |
 //! | window outcomes per strategy (pursued by none / some / all × met / missed) | [`WindowPlotInput`], [`write_plot`] | [`WINDOWS_STEM`] |
 //!
-//! Every figure says on itself what its marks mean (markers, whiskers, bands) and the unit
-//! of its axes; step axes carry whole-step ticks only ([`step_tick_label`]).
+//! Every figure is drawn in the one frame of [`frame`] (canvas bands, title, footnote,
+//! chart axes and grid); its own module holds only its data and marks. Every figure says on
+//! itself what its marks mean (markers, whiskers, bands) and the unit of its axes; step
+//! axes carry whole-step ticks only ([`step_tick_label`]).
 //!
 //! Text uses the embedded font of [`fonts`], so PNGs need no system fonts.
 
@@ -20,6 +22,7 @@ mod cfb;
 mod coverage;
 mod finish;
 pub mod fonts;
+mod frame;
 mod windows;
 
 pub use cfb::{
@@ -31,10 +34,9 @@ pub use finish::{FINISH_STEM, FinishPlotInput};
 pub use windows::{WINDOWS_STEM, WindowBarGroup, WindowPlotInput};
 
 use anyhow::Context as _;
+use frame::{Canvas, Frame};
 use image::RgbImage;
-use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 
 /// Which backend a [`Figure`] is being drawn on, for the few things the two cannot share
@@ -47,17 +49,13 @@ pub enum Target {
     Svg,
 }
 
-/// One figure, drawable on any plotters backend.
+/// One figure, drawable on any plotters backend in the [`Frame`] it asks for.
 pub trait Figure {
-    /// Canvas size in pixels (SVG user units).
-    fn size_px(&self) -> (u32, u32);
+    /// The canvas size, the title and the bands the canvas is cut into.
+    fn frame(&self) -> Frame;
 
-    /// Draws the whole figure on `root`, which is `size_px()` large.
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()>;
+    /// Draws the figure's own marks on `canvas`, which is already titled and cut.
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()>;
 
     /// Rewrites the finished SVG text (the map figure swaps in its raster background here).
     fn finish_svg(&self, svg: String) -> anyhow::Result<String> {
@@ -73,11 +71,12 @@ fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> a
 /// Renders `fig` into an RGB image.
 fn render_rgb(fig: &impl Figure) -> anyhow::Result<RgbImage> {
     fonts::ensure_registered()?;
-    let (w, h) = fig.size_px();
+    let frame = fig.frame();
+    let (w, h) = frame.size;
     let mut buf = vec![255u8; w as usize * h as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        fig.draw(&root, Target::Bitmap)?;
+        fig.draw(&Canvas::new(&root, Target::Bitmap, &frame)?)?;
         root.present().map_err(draw_err)?;
     }
     RgbImage::from_raw(w, h, buf).context("plot buffer has the wrong size")
@@ -86,10 +85,11 @@ fn render_rgb(fig: &impl Figure) -> anyhow::Result<RgbImage> {
 /// Renders `fig` as SVG text.
 fn render_svg(fig: &impl Figure) -> anyhow::Result<String> {
     fonts::ensure_registered()?;
+    let frame = fig.frame();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, fig.size_px()).into_drawing_area();
-        fig.draw(&root, Target::Svg)?;
+        let root = SVGBackend::with_string(&mut svg, frame.size).into_drawing_area();
+        fig.draw(&Canvas::new(&root, Target::Svg, &frame)?)?;
         root.present().map_err(draw_err)?;
     }
     fig.finish_svg(svg)
@@ -118,62 +118,6 @@ pub fn write_plot(out_dir: &Path, stem: &str, fig: &impl Figure) -> anyhow::Resu
     let svg = render_svg(fig)?;
     std::fs::write(&svg_path, svg).with_context(|| format!("writing {}", svg_path.display()))?;
     Ok(vec![png_path, svg_path])
-}
-
-/// A text style in the embedded font.
-///
-/// plotters truncates the pen position to whole pixels after every glyph, so a string of
-/// digits gets uneven gaps unless the digit advance (0.503 × size for this font) is close
-/// to a whole number of pixels. Sizes 16, 18, 20, 22, 24, 26 and 28 are; 17, 19, 21 are not
-/// ("0.02 0"), which is why the figures use even sizes only.
-fn text(size_px: f64) -> TextStyle<'static> {
-    (fonts::family(), size_px).into_font().color(&BLACK)
-}
-
-/// How far to move text down, in pixels, so that it sits where its anchor says. plotters'
-/// `ab_glyph` renderer puts the baseline half the font size below the top of the layout
-/// box, which draws capitals and digits about a fifth of the size too high on bitmaps
-/// (SVG viewers place text themselves and need no correction). Only text this module
-/// places itself is corrected; axis labels drawn by plotters keep the small offset.
-fn text_nudge_px(target: Target, size_px: f64, v: plotters::style::text_anchor::VPos) -> i32 {
-    use plotters::style::text_anchor::VPos;
-    if target == Target::Svg {
-        return 0;
-    }
-    let k = match v {
-        VPos::Top => 0.12,
-        VPos::Center => 0.2,
-        VPos::Bottom => 0.0,
-    };
-    (k * size_px).round() as i32
-}
-
-/// Draws `label` centred in `area` (a figure's title band) at `size_px`.
-fn draw_title<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    target: Target,
-    label: &str,
-    size_px: f64,
-) -> anyhow::Result<()> {
-    let (w, h) = area.dim_in_pixel();
-    let style = text(size_px).pos(Pos::new(HPos::Center, VPos::Center));
-    let y = h as i32 / 2 + text_nudge_px(target, size_px, VPos::Center);
-    area.draw(&Text::new(label, (w as i32 / 2, y), style)).map_err(draw_err)
-}
-
-/// Draws `notes` as lines of 16 px text from the top left of `area` (a figure's footnote
-/// band), 22 px apart.
-fn draw_notes<DB: DrawingBackend, S: AsRef<str>>(
-    area: &DrawingArea<DB, Shift>,
-    target: Target,
-    notes: &[S],
-) -> anyhow::Result<()> {
-    let style = text(16.0).pos(Pos::new(HPos::Left, VPos::Center));
-    for (i, note) in notes.iter().enumerate() {
-        let y = 14 + 22 * i as i32 + text_nudge_px(target, 16.0, VPos::Center);
-        area.draw(&Text::new(note.as_ref(), (16, y), style.clone())).map_err(draw_err)?;
-    }
-    Ok(())
 }
 
 /// The label of a tick on an axis of steps: the whole number, or nothing for a tick that
@@ -222,10 +166,10 @@ const FALLBACK: [RGBColor; 4] = [OI_ORANGE, OI_PURPLE, OI_SKY, OI_BLACK];
 /// The colour of each strategy in `names`: MACE blue, Rendezvous vermillion, Opportunistic
 /// green (matched case-insensitively), so a strategy looks the same in every figure; any
 /// other name takes the next fallback colour.
-fn strategy_colours<S: AsRef<str>>(names: &[S]) -> Vec<RGBColor> {
+fn strategy_colours<S: AsRef<str>>(names: impl IntoIterator<Item = S>) -> Vec<RGBColor> {
     let mut next_fallback = 0;
     names
-        .iter()
+        .into_iter()
         .map(|name| match name.as_ref().to_ascii_lowercase().as_str() {
             "mace" => OI_BLUE,
             "rendezvous" => OI_VERMILLION,
@@ -350,7 +294,7 @@ mod tests {
 
     #[test]
     fn fixed_strategies_keep_their_colours_and_others_differ() {
-        let c = strategy_colours(&["Opportunistic", "x", "MACE", "y", "rendezvous"]);
+        let c = strategy_colours(["Opportunistic", "x", "MACE", "y", "rendezvous"]);
         assert_eq!(c[0], OI_GREEN);
         assert_eq!(c[2], OI_BLUE);
         assert_eq!(c[4], OI_VERMILLION);

@@ -4,10 +4,10 @@
 //! the trial ended (outlined). The counting is [`crate::windows_report`]'s; this file only
 //! draws.
 
-use super::{
-    Figure, Target, draw_err, draw_notes, draw_title, strategy_colours, text, text_nudge_px,
+use super::frame::{
+    Area, Axis, Canvas, ChartFrame, Frame, draw_empty_note, draw_text, text, text_size,
 };
-use plotters::coord::Shift;
+use super::{Figure, Target, draw_err, strategy_colours};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -36,7 +36,6 @@ pub struct WindowPlotInput {
     pub groups: Vec<WindowBarGroup>,
 }
 
-const TITLE_PX: u32 = 56;
 const LEGEND_PX: u32 = 40;
 const FOOTNOTE_PX: u32 = 58;
 /// Bars per group plus one bar's width of gap.
@@ -45,36 +44,16 @@ const BAR_HALF: f64 = 0.4;
 /// Colour of the "open at end" part's fill.
 const OPEN_FILL: RGBColor = WHITE;
 
-impl WindowPlotInput {
-    fn colours(&self) -> Vec<RGBColor> {
-        strategy_colours(&self.groups.iter().map(|g| g.strategy.as_str()).collect::<Vec<_>>())
-    }
-}
-
 impl Figure for WindowPlotInput {
-    fn size_px(&self) -> (u32, u32) {
-        (360 + 300 * self.groups.len().max(1) as u32, 700)
+    fn frame(&self) -> Frame {
+        Frame::new((360 + 300 * self.groups.len().max(1) as u32, 700))
+            .map_title("Communication windows and meetings", &self.map)
+            .legend(LEGEND_PX)
+            .footnote(FOOTNOTE_PX)
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()> {
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (_, h) = self.size_px();
-        let (title, rest) = root.split_vertically(TITLE_PX);
-        if !self.map.is_empty() {
-            draw_title(
-                &title,
-                target,
-                &format!("Communication windows and meetings: {}", self.map),
-                28.0,
-            )?;
-        }
-        let (legend, rest) = rest.split_vertically(LEGEND_PX);
-        let (body, footnote) = rest.split_vertically(h - TITLE_PX - LEGEND_PX - FOOTNOTE_PX);
-        draw_legend(&legend, target)?;
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()> {
+        draw_legend(&canvas.legend, canvas.target)?;
 
         let k = self.groups.len();
         let totals: Vec<f64> =
@@ -82,15 +61,6 @@ impl Figure for WindowPlotInput {
         let top = totals.iter().copied().fold(0.0f64, f64::max);
         let y_max = if top > 0.0 { top * 1.18 } else { 1.0 };
         let x_max = (k.max(1) as f64) * SLOTS - 1.0 - 0.4;
-        let mut chart = ChartBuilder::on(&body)
-            .margin_left(14)
-            .margin_right(28)
-            .margin_top(6)
-            .margin_bottom(4)
-            .x_label_area_size(70)
-            .y_label_area_size(76)
-            .build_cartesian_2d(-0.6..x_max, 0.0..y_max)
-            .map_err(draw_err)?;
         let case_at = |x: &f64| -> String {
             let i = x.round();
             if (x - i).abs() > 1e-6 || i < 0.0 {
@@ -103,32 +73,18 @@ impl Figure for WindowPlotInput {
             }
         };
         let decimals = if y_max < 5.0 { 1 } else { 0 };
-        chart
-            .configure_mesh()
-            .disable_x_mesh()
-            .x_labels((k.max(1) as f64 * SLOTS) as usize + 1)
-            .x_label_formatter(&case_at)
-            .y_labels(6)
-            .y_label_formatter(&|y: &f64| format!("{y:.decimals$}"))
-            .y_desc("per trial (windows or meetings)")
-            .label_style(text(18.0))
-            .axis_desc_style(text(18.0))
-            .bold_line_style(RGBColor(210, 210, 210))
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(draw_err)?;
+        let mut chart = ChartFrame::new((6, 28, 4), (70, 76)).categories().draw(
+            &canvas.body,
+            Axis::new(-0.6..x_max, (k.max(1) as f64 * SLOTS) as usize + 1, &case_at),
+            Axis::new(0.0..y_max, 6, &|y: &f64| format!("{y:.decimals$}"))
+                .desc("per trial (windows or meetings)"),
+        )?;
 
         if k == 0 {
-            let style = text(18.0).pos(Pos::new(HPos::Center, VPos::Center));
-            chart
-                .draw_series([Text::new(
-                    "no windows or meetings",
-                    (x_max / 2.0, y_max / 2.0),
-                    style,
-                )])
-                .map_err(draw_err)?;
+            draw_empty_note(&mut chart, "no windows or meetings", (x_max / 2.0, y_max / 2.0))?;
         }
-        for (g, (group, &colour)) in self.groups.iter().zip(&self.colours()).enumerate() {
+        let colours = strategy_colours(self.groups.iter().map(|g| g.strategy.as_str()));
+        for (g, (group, &colour)) in self.groups.iter().zip(&colours).enumerate() {
             for (c, parts) in group.per_trial.iter().enumerate() {
                 let x = g as f64 * SLOTS + c as f64;
                 let (l, r) = (x - BAR_HALF, x + BAR_HALF);
@@ -152,24 +108,20 @@ impl Figure for WindowPlotInput {
             // The group's name under its three case labels.
             let (cx, cy) = chart.backend_coord(&(g as f64 * SLOTS + 1.0, 0.0));
             let style = text(20.0).pos(Pos::new(HPos::Center, VPos::Top));
-            let at = (cx, cy + 36 + text_nudge_px(target, 20.0, VPos::Top));
-            root.draw(&Text::new(group.label.as_str(), at, style)).map_err(draw_err)?;
+            draw_text(&canvas.root, canvas.target, &group.label, (cx, cy + 36), &style)?;
         }
 
         let notes = [
             "Bars: mean per trial, by how many of the window's robots pursued it (a pair: none / one / both;",
             "a meeting: none / some / all of the team). Label: the bar's total.",
         ];
-        draw_notes(&footnote, target, &notes)
+        canvas.notes(&notes)
     }
 }
 
 /// Swatches for met / missed / open at end, in neutral grey (each strategy's bars use its
 /// own colour the same way).
-fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    target: Target,
-) -> anyhow::Result<()> {
+fn draw_legend<DB: DrawingBackend>(area: &Area<DB>, target: Target) -> anyhow::Result<()> {
     let grey = RGBColor(90, 90, 90);
     let items = [
         ("met", grey.filled()),
@@ -183,9 +135,8 @@ fn draw_legend<DB: DrawingBackend>(
         let corners = [(x, y - 9), (x + 26, y + 9)];
         area.draw(&Rectangle::new(corners, fill)).map_err(draw_err)?;
         area.draw(&Rectangle::new(corners, grey.stroke_width(2))).map_err(draw_err)?;
-        let at = (x + 34, y + text_nudge_px(target, 18.0, VPos::Center));
-        area.draw(&Text::new(label, at, style.clone())).map_err(draw_err)?;
-        let (tw, _) = style.font.box_size(label).map_err(|e| anyhow::anyhow!("{e}"))?;
+        draw_text(area, target, label, (x + 34, y), &style)?;
+        let (tw, _) = text_size(&style, label)?;
         x += 34 + tw as i32 + 36;
     }
     Ok(())
@@ -193,6 +144,7 @@ fn draw_legend<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(crate) mod tests {
+    use super::super::frame::TITLE_PX;
     use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
     use super::*;
 
