@@ -480,7 +480,7 @@ fn draw_arrow<DB: DrawingBackend>(
 
 #[cfg(test)]
 mod tests {
-    use super::super::{dark_pixels, render_rgb, render_svg};
+    use super::super::{assert_title_band, render_rgb, render_svg};
     use super::*;
     use mace_core::formats::ascii;
 
@@ -548,8 +548,8 @@ mod tests {
         assert_eq!(px(4.5, 2.5), RGBColor(WALL_RGB[0], WALL_RGB[1], WALL_RGB[2]));
         assert_eq!(px(4.5, 1.2), WHITE);
         // The title is text in the embedded font.
-        let band = (img.width() / 4, 4, 3 * img.width() / 4, TITLE_PX - 4);
-        assert!(dark_pixels(&img, band) > 300);
+        let untitled = CfbMapInput { map: String::new(), ..input.clone() };
+        assert_title_band(&img, &render_rgb(&MapFigure::new(&untitled).unwrap()).unwrap());
     }
 
     #[test]

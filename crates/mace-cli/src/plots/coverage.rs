@@ -192,8 +192,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
-    use super::super::frame::TITLE_PX;
-    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
+    use super::super::{assert_title_band, render_rgb, render_svg, svg_texts};
     use super::*;
 
     /// A rising curve `1 − e^{−t/τ}` ending when it reaches 0.99, with a per-trial `τ`.
@@ -236,11 +235,10 @@ pub(super) mod tests {
 
     #[test]
     fn title_is_drawn_and_svg_names_panels_and_strategies() {
-        let titled = render_rgb(&sample("tunnels")).unwrap();
-        let untitled = render_rgb(&sample("")).unwrap();
-        let band = (titled.width() / 4, 4, 3 * titled.width() / 4, TITLE_PX - 4);
-        assert_eq!(dark_pixels(&untitled, band), 0);
-        assert!(dark_pixels(&titled, band) > 300);
+        assert_title_band(
+            &render_rgb(&sample("tunnels")).unwrap(),
+            &render_rgb(&sample("")).unwrap(),
+        );
         let svg = render_svg(&sample("tunnels")).unwrap();
         for want in ["Coverage over time: tunnels", "Global coverage", "Shared coverage", "MACE"] {
             assert!(svg.contains(want), "missing {want}");

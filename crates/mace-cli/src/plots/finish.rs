@@ -163,8 +163,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
-    use super::super::frame::TITLE_PX;
-    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
+    use super::super::{assert_title_band, render_rgb, render_svg, svg_texts};
     use super::*;
 
     pub(crate) fn sample(map: &str) -> FinishPlotInput {
@@ -182,18 +181,9 @@ pub(super) mod tests {
 
     #[test]
     fn title_text_is_drawn_into_the_png() {
-        let titled = render_rgb(&sample("maze")).unwrap();
-        let untitled = render_rgb(&sample("")).unwrap();
-        let (w, _) = titled.dimensions();
-        let band = (w / 4, 4, 3 * w / 4, TITLE_PX - 4);
-        let with = dark_pixels(&titled, band);
-        let without = dark_pixels(&untitled, band);
-        assert_eq!(without, 0, "nothing else lives in the title band");
-        assert!(with > 300, "title glyphs should darken many pixels, got {with}");
         // The panel captions and axis labels are text too: the body must differ between a
-        // plot and itself only where the title is, so compare something outside the band.
-        let body = (0, TITLE_PX + 10, w, titled.height());
-        assert_eq!(dark_pixels(&titled, body), dark_pixels(&untitled, body));
+        // plot and itself only where the title is.
+        assert_title_band(&render_rgb(&sample("maze")).unwrap(), &render_rgb(&sample("")).unwrap());
     }
 
     #[test]

@@ -200,6 +200,19 @@ fn dark_pixels(img: &RgbImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> usize 
     n
 }
 
+/// Asserts that `titled` has its title drawn in the title band, that `untitled` (the same
+/// figure without a title) has nothing there, and that the two differ nowhere else.
+#[cfg(test)]
+fn assert_title_band(titled: &RgbImage, untitled: &RgbImage) {
+    let (w, h) = titled.dimensions();
+    let band = (w / 4, 4, 3 * w / 4, frame::TITLE_PX - 4);
+    assert_eq!(dark_pixels(untitled, band), 0, "nothing else lives in the title band");
+    let with = dark_pixels(titled, band);
+    assert!(with > 300, "title glyphs should darken many pixels, got {with}");
+    let body = (0, frame::TITLE_PX + 10, w, h);
+    assert_eq!(dark_pixels(titled, body), dark_pixels(untitled, body));
+}
+
 /// The text of every `<text>` element of an SVG, trimmed, in document order.
 #[cfg(test)]
 fn svg_texts(svg: &str) -> Vec<String> {

@@ -144,8 +144,7 @@ fn draw_legend<DB: DrawingBackend>(area: &Area<DB>, target: Target) -> anyhow::R
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use super::super::frame::TITLE_PX;
-    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
+    use super::super::{assert_title_band, render_rgb, render_svg, svg_texts};
     use super::*;
 
     pub(crate) fn sample(map: &str) -> WindowPlotInput {
@@ -189,11 +188,7 @@ pub(crate) mod tests {
 
     #[test]
     fn title_band_and_empty_input() {
-        let titled = render_rgb(&sample("maze")).unwrap();
-        let untitled = render_rgb(&sample("")).unwrap();
-        let band = (titled.width() / 4, 4, 3 * titled.width() / 4, TITLE_PX - 4);
-        assert_eq!(dark_pixels(&untitled, band), 0);
-        assert!(dark_pixels(&titled, band) > 300);
+        assert_title_band(&render_rgb(&sample("maze")).unwrap(), &render_rgb(&sample("")).unwrap());
         let empty = WindowPlotInput { map: "m".into(), groups: vec![] };
         assert!(render_svg(&empty).unwrap().contains("no windows or meetings"));
     }
