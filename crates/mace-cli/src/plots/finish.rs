@@ -4,15 +4,13 @@
 //! overall maximum). The footnote says so on the figure; the value next to each marker is
 //! rounded like the tables ([`crate::stats::fmt_steps`]).
 
+use super::frame::{Area, Axis, Canvas, ChartFrame, Frame, draw_empty_note, text, text_nudge_px};
 use super::{
-    Figure, Target, draw_err, draw_notes, draw_title, seconds_per_step, step_tick_count,
-    step_tick_label, strategy_colours, text, text_nudge_px, write_figure,
+    Figure, Target, draw_err, seconds_per_step, step_tick_count, step_tick_label, strategy_colours,
 };
 use crate::stats::{FinishStats, fmt_steps};
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::path::{Path, PathBuf};
 
 /// Suggested file stem: `finish_steps.png` / `finish_steps.svg` (add the map name when a
 /// run covers several maps, e.g. `finish_steps_maze`).
@@ -30,47 +28,26 @@ pub struct FinishPlotInput {
     pub step_s: Option<f64>,
 }
 
-/// Draws `input` and writes `<out_dir>/<stem>.png` and `.svg`; returns the two paths.
-///
-/// # Errors
-/// When a file cannot be written or drawing fails.
-pub fn write_finish_plot(
-    out_dir: &Path,
-    stem: &str,
-    input: &FinishPlotInput,
-) -> anyhow::Result<Vec<PathBuf>> {
-    write_figure(out_dir, stem, input)
-}
-
-const TITLE_PX: u32 = 56;
 const FOOTNOTE_PX: u32 = 52;
 
 impl Figure for FinishPlotInput {
-    fn size_px(&self) -> (u32, u32) {
+    fn frame(&self) -> Frame {
         let k = self.strategies.len() as u32;
-        (560 + 130 * k.max(1), 900)
+        Frame::new((560 + 130 * k.max(1), 900))
+            .map_title("Exploration finish time", &self.map)
+            .footnote(FOOTNOTE_PX)
     }
 
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        target: Target,
-    ) -> anyhow::Result<()> {
-        root.fill(&WHITE).map_err(draw_err)?;
-        let (_, h) = self.size_px();
-        let (title, body) = root.split_vertically(TITLE_PX);
-        if !self.map.is_empty() {
-            draw_title(&title, target, &format!("Exploration finish time: {}", self.map), 28.0)?;
-        }
-        let (panels, footnote) = body.split_vertically(h - TITLE_PX - FOOTNOTE_PX);
-        let (upper, lower) = panels.split_vertically((h - TITLE_PX - FOOTNOTE_PX) / 2);
+    fn draw<DB: DrawingBackend>(&self, canvas: &Canvas<DB>) -> anyhow::Result<()> {
+        let (_, panels_h) = canvas.body.dim_in_pixel();
+        let (upper, lower) = canvas.body.split_vertically(panels_h / 2);
 
         let names: Vec<String> = self
             .strategies
             .iter()
             .map(|(name, s)| if s.n_finished < s.n { format!("{name}*") } else { name.clone() })
             .collect();
-        let colours = strategy_colours(&self.strategies.iter().map(|(n, _)| n).collect::<Vec<_>>());
+        let colours = strategy_colours(self.strategies.iter().map(|(n, _)| n));
         let all: Vec<Whisker> = self
             .strategies
             .iter()
@@ -83,9 +60,9 @@ impl Figure for FinishPlotInput {
             .collect();
         let y_desc = format!("finish time (steps{})", seconds_per_step(self.step_s));
         let all_caption = panel_caption("All trials", self, |s| s.n);
-        draw_panel(&upper, target, &all_caption, &y_desc, &names, &colours, &all)?;
+        draw_panel(&upper, canvas.target, &all_caption, &y_desc, &names, &colours, &all)?;
         let worst_caption = panel_caption("Worst 25% of trials", self, |s| s.worst25_n);
-        draw_panel(&lower, target, &worst_caption, &y_desc, &names, &colours, &worst)?;
+        draw_panel(&lower, canvas.target, &worst_caption, &y_desc, &names, &colours, &worst)?;
 
         let mut notes = vec![
             "Marker and value: mean. Whiskers: min to max (top); lowest to highest of the worst 25% (bottom).",
@@ -93,7 +70,7 @@ impl Figure for FinishPlotInput {
         if self.strategies.iter().any(|(_, s)| s.n_finished < s.n) {
             notes.push("* includes trials that did not finish, counted at their last step");
         }
-        draw_notes(&footnote, target, &notes)
+        canvas.notes(&notes)
     }
 }
 
@@ -116,7 +93,7 @@ struct Whisker {
 }
 
 fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
+    area: &Area<DB>,
     target: Target,
     caption: &str,
     y_desc: &str,
@@ -137,16 +114,6 @@ fn draw_panel<DB: DrawingBackend>(
         (0.0, 1.0)
     };
     let x_range = -0.5..(k.max(1) as f64 - 0.5);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, text(22.0))
-        .margin_left(14)
-        .margin_right(28)
-        .margin_top(4)
-        .margin_bottom(4)
-        .x_label_area_size(42)
-        .y_label_area_size(76)
-        .build_cartesian_2d(x_range, y0..y1)
-        .map_err(draw_err)?;
     // Strategy names sit under integer positions; plotters asks for labels at "nice" points,
     // which for a range of `k` units and at most `k + 1` labels are exactly the integers.
     let label_for = |x: &f64| {
@@ -157,27 +124,15 @@ fn draw_panel<DB: DrawingBackend>(
             String::new()
         }
     };
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(k + 1)
-        .x_label_formatter(&label_for)
-        .y_labels(step_tick_count(y1 - y0, 6))
-        .y_label_formatter(&step_tick_label)
-        .y_desc(y_desc)
-        .label_style(text(18.0))
-        .axis_desc_style(text(18.0))
-        .bold_line_style(RGBColor(200, 200, 200))
-        .light_line_style(WHITE)
-        .draw()
-        .map_err(draw_err)?;
+    let frame = ChartFrame::new((4, 28, 4), (42, 76)).caption(caption).grid(200).categories();
+    let mut chart = frame.draw(
+        area,
+        Axis::new(x_range, k + 1, &label_for),
+        Axis::new(y0..y1, step_tick_count(y1 - y0, 6), &step_tick_label).desc(y_desc),
+    )?;
 
     if k == 0 {
-        let style = text(18.0).pos(Pos::new(HPos::Center, VPos::Center));
-        chart
-            .draw_series([Text::new("no trials", (0.0, (y0 + y1) / 2.0), style)])
-            .map_err(draw_err)?;
-        return Ok(());
+        return draw_empty_note(&mut chart, "no trials", (0.0, (y0 + y1) / 2.0));
     }
     for (i, (v, &colour)) in values.iter().zip(colours).enumerate() {
         if !v.mean.is_finite() {
@@ -208,7 +163,7 @@ fn draw_panel<DB: DrawingBackend>(
 
 #[cfg(test)]
 pub(super) mod tests {
-    use super::super::{dark_pixels, render_rgb, render_svg, svg_texts};
+    use super::super::{assert_title_band, render_rgb, render_svg, svg_texts};
     use super::*;
 
     pub(crate) fn sample(map: &str) -> FinishPlotInput {
@@ -226,18 +181,9 @@ pub(super) mod tests {
 
     #[test]
     fn title_text_is_drawn_into_the_png() {
-        let titled = render_rgb(&sample("maze")).unwrap();
-        let untitled = render_rgb(&sample("")).unwrap();
-        let (w, _) = titled.dimensions();
-        let band = (w / 4, 4, 3 * w / 4, TITLE_PX - 4);
-        let with = dark_pixels(&titled, band);
-        let without = dark_pixels(&untitled, band);
-        assert_eq!(without, 0, "nothing else lives in the title band");
-        assert!(with > 300, "title glyphs should darken many pixels, got {with}");
         // The panel captions and axis labels are text too: the body must differ between a
-        // plot and itself only where the title is, so compare something outside the band.
-        let body = (0, TITLE_PX + 10, w, titled.height());
-        assert_eq!(dark_pixels(&titled, body), dark_pixels(&untitled, body));
+        // plot and itself only where the title is.
+        assert_title_band(&render_rgb(&sample("maze")).unwrap(), &render_rgb(&sample("")).unwrap());
     }
 
     #[test]
