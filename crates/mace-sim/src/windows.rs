@@ -24,6 +24,9 @@ pub enum WindowKind {
 pub enum WhyNot {
     /// The pair had no corridor, so the window never opened for planning.
     NoCorridor,
+    /// The pair's last meeting exchanged nothing and the robot had learned nothing since,
+    /// so it explored instead (MACE's progress rule).
+    NothingNew,
     /// It planned while the window was open and the detour test found no route to the
     /// corridor within the budget plus the slack.
     NoRoute,
@@ -74,6 +77,7 @@ macro_rules! names {
 names!(WindowKind { Window => "window", Meeting => "meeting" });
 names!(WhyNot {
     NoCorridor => "no_corridor",
+    NothingNew => "nothing_new",
     NoRoute => "no_route",
     OtherWindow => "other_window",
     NotReplanning => "not_replanning",
@@ -183,6 +187,9 @@ pub(crate) struct Reasons {
     pub no_route: bool,
     /// It served another window while this one was open.
     pub other_window: bool,
+    /// The pair's last meeting exchanged nothing and the robot had learned nothing since,
+    /// so it did not go (MACE's progress rule).
+    pub nothing_new: bool,
 }
 
 /// A window or meeting being recorded while it is scheduled.
@@ -293,6 +300,8 @@ impl PendingWindow {
                 None
             } else if !corridor {
                 Some(WhyNot::NoCorridor)
+            } else if why.nothing_new {
+                Some(WhyNot::NothingNew)
             } else if why.no_route {
                 Some(WhyNot::NoRoute)
             } else if why.other_window {

@@ -451,3 +451,20 @@ fn plans_reach_linked_teammates_in_the_step_they_are_made() {
         }
     }
 }
+
+/// The generated maze on which MACE once never finished (`mace map generate --generator maze
+/// --width-m 120 --height-m 160 --seed 1380`, trial seed 0): the team met at window after
+/// window without exchanging anything. Every MACE-named strategy finishes it, with the
+/// windows it had then (`Δc` 85, `δ` 34, the sizes scaled by the map) and with the defaults.
+#[test]
+fn every_mace_strategy_finishes_the_map_that_once_locked_it_up() {
+    let truth = mace_core::mapgen::generate_scaled("maze", 120, 160, Some(1380)).unwrap().unwrap();
+    let scaled = config_for(&truth);
+    assert_eq!((scaled.windows.interval_steps, scaled.windows.lookahead_steps), (85, 34));
+    let start = start_cell(&truth, 0).unwrap();
+    for strategy in Strategy::registered().into_iter().filter(|s| s.name().starts_with("mace")) {
+        let trial = Trial::new("maze-1380", &truth, start, &scaled, strategy, 0).unwrap();
+        let result = trial.run(&mut ());
+        assert!(result.finished, "{} did not finish: {result:?}", strategy.name());
+    }
+}
