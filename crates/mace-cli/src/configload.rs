@@ -138,4 +138,36 @@ mod tests {
         }
         assert_eq!(SHIPPED_CONFIGS.len(), crate::shipped::SHIPPED.len());
     }
+
+    /// The window defaults of a map without a config carry the tuning: `Δc` is the
+    /// geometric mean over the shipped maps of the tuned `Δc` as a multiple of `k` × 150
+    /// (`k` the map's scale), `δ` the geometric mean of the tuned `δ / Δc`, and
+    /// `missed_limit` the median. Retuning a shipped config without refitting fails here.
+    #[test]
+    fn window_defaults_are_the_fit_to_the_tuned_configs() {
+        use mace_sim::config::{
+            FITTED_INTERVAL_FACTOR, FITTED_LOOKAHEAD_SHARE, REFERENCE_INTERVAL_STEPS, map_scale,
+        };
+        let (mut factors, mut shares, mut limits) = (Vec::new(), Vec::new(), Vec::new());
+        for m in crate::shipped::SHIPPED {
+            let geometry = *m.parse().unwrap().geometry();
+            let k = map_scale(geometry.extent_m());
+            let (_, text) = SHIPPED_CONFIGS.iter().find(|(n, _)| *n == m.name).unwrap();
+            let w = SimConfig::from_yaml(text).unwrap().windows;
+            let scaled = (REFERENCE_INTERVAL_STEPS as f64 * k).round();
+            factors.push(w.interval_steps as f64 / scaled);
+            shares.push(w.lookahead_steps as f64 / w.interval_steps as f64);
+            limits.push(w.missed_limit);
+        }
+        let geomean = |v: &[f64]| (v.iter().map(|x| x.ln()).sum::<f64>() / v.len() as f64).exp();
+        assert!((geomean(&factors) - FITTED_INTERVAL_FACTOR).abs() < 0.005, "{factors:?}");
+        assert!((geomean(&shares) - FITTED_LOOKAHEAD_SHARE).abs() < 0.005, "{shares:?}");
+        limits.sort_unstable();
+        let median = (limits[(limits.len() - 1) / 2] + limits[limits.len() / 2]) / 2;
+        let d = SimConfig::default().windows;
+        assert_eq!(d.missed_limit, median, "{limits:?}");
+        let interval = (FITTED_INTERVAL_FACTOR * REFERENCE_INTERVAL_STEPS as f64).round() as u64;
+        assert_eq!(d.interval_steps, interval);
+        assert_eq!(d.lookahead_steps, (FITTED_LOOKAHEAD_SHARE * interval as f64).round() as u64);
+    }
 }

@@ -942,7 +942,7 @@ fn merged_shards_equal_the_unsharded_run() {
 fn variant_windows_reconcile_with_the_summary() {
     let (dir, map, cfg) = run_fixture("variants");
     let out = dir.0.join("out");
-    let strategies = "mace-anchor,mace-partner,mace-frontier,mace-cap,mace-adaptive";
+    let strategies = "mace-anchor,mace-partner,mace-frontier,mace-cap,mace-adaptive,mace-value";
     mace_run(&map, &cfg, &out, &["--seeds", "2", "--log", "none", "--strategy", strategies]);
     let outcomes = reconcile_windows(&out);
     for s in strategies.split(',') {

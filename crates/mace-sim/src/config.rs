@@ -109,10 +109,12 @@ pub struct ExplorationConfig {
 #[serde(default, deny_unknown_fields)]
 pub struct WindowConfig {
     /// `Δc`: steps from an encounter to the next communication window (MACE), and steps of
-    /// exploration between whole-team meetings (Rendezvous). Default 150.
+    /// exploration between whole-team meetings (Rendezvous). Default 367, fitted to the
+    /// tuned shipped configs ([`FITTED_INTERVAL_FACTOR`] × [`REFERENCE_INTERVAL_STEPS`]).
     pub interval_steps: u64,
     /// `δ`: a MACE robot starts communication-aware planning this many steps before a
-    /// window. Default 60.
+    /// window. Default 70, fitted to the tuned shipped configs
+    /// ([`FITTED_LOOKAHEAD_SHARE`] of `interval_steps`).
     pub lookahead_steps: u64,
     /// `Δt_slack`: a corridor reachable within the budget plus this many steps is still
     /// pursued when no exploring route fits. Default 20.
@@ -121,7 +123,8 @@ pub struct WindowConfig {
     /// (∝ `Δt_slack`). Default 20.
     pub wait_steps: u64,
     /// Missed windows with a teammate before a mandatory rendezvous (a per-pair offset of
-    /// 0, 1, 2, … is added so no robot owes two meetings at once). Default 2.
+    /// 0, 1, 2, … is added so no robot owes two meetings at once). Default 4, the median of
+    /// the tuned shipped configs.
     pub missed_limit: u32,
     /// How long robots wait at a mandatory rendezvous, steps. Default 80.
     pub forced_wait_steps: u64,
@@ -185,6 +188,15 @@ pub struct VariantConfig {
     /// The cap as a fraction of `windows.interval_steps` (dimensionless, in (0, 1]). Used
     /// when `cap_trips` is on. Default 0.5.
     pub cap_fraction: f64,
+    /// Value-weighed pursuit (`mace-value`): an unforced window is pursued only when the
+    /// cells the meeting is expected to exchange (twice the cells the robot learned since
+    /// it last talked to the partner that lie near the partner's plan) reach `value_ratio`
+    /// times the cells both robots would learn in the steps of the trip and the wait.
+    /// Default false.
+    pub value_weighing: bool,
+    /// The ratio of value to cost a window must reach (dimensionless, positive). Used when
+    /// `value_weighing` is on. Default 1.
+    pub value_ratio: f64,
 }
 
 impl Default for VariantConfig {
@@ -196,6 +208,8 @@ impl Default for VariantConfig {
             frontier_weight: 0.5,
             cap_trips: false,
             cap_fraction: 0.5,
+            value_weighing: false,
+            value_ratio: 1.0,
         }
     }
 }
@@ -244,11 +258,11 @@ impl Default for ExplorationConfig {
 impl Default for WindowConfig {
     fn default() -> Self {
         Self {
-            interval_steps: 150,
-            lookahead_steps: 60,
+            interval_steps: fitted_interval_steps(),
+            lookahead_steps: fitted_lookahead_steps(),
             slack_steps: 20,
             wait_steps: 20,
-            missed_limit: 2,
+            missed_limit: 4,
             forced_wait_steps: 80,
             meeting_timeout_steps: 80,
             graph_spacing_m: 5.0,
@@ -297,6 +311,39 @@ impl ConfigError {
 /// The size of the map the defaults are tuned for (the 250 m x 250 m maze), metres.
 pub const REFERENCE_EXTENT_M: [f64; 2] = [250.0, 250.0];
 
+/// `Δc` on the reference map before the fit, steps: the base the tuning grids multiply
+/// (`docs/tuning.md`: stage 1 tries 1, 2 and 3 times `k` × this on a map of scale `k`).
+pub const REFERENCE_INTERVAL_STEPS: u64 = 150;
+
+/// The default `Δc` as a multiple of `k` × [`REFERENCE_INTERVAL_STEPS`]: the geometric mean
+/// of what tuning chose on the four shipped maps (maze 450 = 3 × 150, tunnels and
+/// tunnels_modified 518 = 2 × 259, urban 993 = 3 × 331), `√6 ≈ 2.449`. A map without a config
+/// thus gets `Δc ≈ 1.04 ×` its diagonal crossing time (at 1 m per step). A test in `mace-cli`
+/// recomputes it from the shipped configs.
+pub const FITTED_INTERVAL_FACTOR: f64 = 2.449;
+
+/// The default `δ` as a share of `Δc`: the geometric mean of the tuned shares (maze
+/// 68/450 = 0.15, tunnels and tunnels_modified 155/518 = 0.30, urban 99/993 = 0.10), 0.19.
+pub const FITTED_LOOKAHEAD_SHARE: f64 = 0.19;
+
+/// `Δc` on the reference map: [`FITTED_INTERVAL_FACTOR`] × [`REFERENCE_INTERVAL_STEPS`].
+const fn fitted_interval_steps() -> u64 {
+    // 2.449 × 150 = 367.35; `f64::round` is not const.
+    (FITTED_INTERVAL_FACTOR * REFERENCE_INTERVAL_STEPS as f64 + 0.5) as u64
+}
+
+/// `δ` on the reference map: [`FITTED_LOOKAHEAD_SHARE`] of [`fitted_interval_steps`].
+const fn fitted_lookahead_steps() -> u64 {
+    (FITTED_LOOKAHEAD_SHARE * fitted_interval_steps() as f64 + 0.5) as u64
+}
+
+/// `k`: the diagonal of a map of `extent_m` against the reference's, clamped to 0.2–10, the
+/// factor [`SimConfig::scaled_for`] multiplies times by.
+pub fn map_scale(extent_m: [f64; 2]) -> f64 {
+    let reference = REFERENCE_EXTENT_M[0].hypot(REFERENCE_EXTENT_M[1]);
+    (extent_m[0].hypot(extent_m[1]) / reference).clamp(0.2, 10.0)
+}
+
 impl SimConfig {
     /// Parses a YAML config; fields left out take their defaults. Unknown fields are
     /// rejected with their path, the nearest valid name, and the line and column.
@@ -337,7 +384,7 @@ impl SimConfig {
     pub fn scaled_for(extent_m: [f64; 2], resolution_m: f64) -> Self {
         let reference = REFERENCE_EXTENT_M[0].hypot(REFERENCE_EXTENT_M[1]);
         let share = extent_m[0].hypot(extent_m[1]) / reference;
-        let k = share.clamp(0.2, 10.0);
+        let k = map_scale(extent_m);
         let r = if resolution_m.is_finite() && resolution_m > 0.0 { resolution_m } else { 1.0 };
         let mut c = SimConfig::default();
         let steps = |v: u64| ((v as f64) * k).round().max(1.0) as u64;
@@ -453,6 +500,7 @@ impl SimConfig {
         if !(self.variants.cap_fraction > 0.0 && self.variants.cap_fraction <= 1.0) {
             return err("variants.cap_fraction", "must be in (0, 1]".into());
         }
+        pos("variants.value_ratio", self.variants.value_ratio)?;
         if self.vop.max_sinks == 0 {
             return err("vop.max_sinks", "must be at least 1".into());
         }
@@ -472,7 +520,7 @@ mod tests {
             SimConfig::from_yaml("team_size: 5\nwindows:\n  interval_steps: 300\n").unwrap();
         assert_eq!(partial.team_size, 5);
         assert_eq!(partial.windows.interval_steps, 300);
-        assert_eq!(partial.windows.lookahead_steps, 60);
+        assert_eq!(partial.windows.lookahead_steps, 70);
     }
 
     #[test]
@@ -530,7 +578,8 @@ mod tests {
     fn scaling_follows_the_diagonal() {
         let c = SimConfig::scaled_for([500.0, 500.0], 1.0);
         let k = 500f64.hypot(500.0) / 250f64.hypot(250.0);
-        assert_eq!(c.windows.interval_steps, (150.0 * k).round() as u64);
+        assert_eq!(c.windows.interval_steps, (367.0 * k).round() as u64);
+        assert_eq!(c.windows.lookahead_steps, (70.0 * k).round() as u64);
         assert!((c.exploration.region_radius_m - 40.0 * k).abs() < 1e-9);
         assert!(c.validate().is_ok());
         assert_eq!(SimConfig::scaled_for([250.0, 250.0], 1.0), SimConfig::default());
@@ -561,7 +610,8 @@ mod tests {
         assert_eq!(depot.frontier.min_cells, 8);
         // 400 cells x 0.2² = 16 m², in 0.05 m cells.
         assert_eq!(depot.exploration.map_change_cells, 6400);
-        assert_eq!(depot.windows.interval_steps, 30);
+        // Δc: 367 × 0.2 (clamped).
+        assert_eq!(depot.windows.interval_steps, 73);
         assert!((depot.exploration.plan_radius_m - 6.0).abs() < 1e-9);
         assert_eq!(room.exploration.plan_radius_m, 0.0);
         assert!(depot.validate().is_ok());

@@ -31,7 +31,10 @@ pub(crate) fn react(hooks: &mut dyn StrategyHooks, v: &mut TrialView<'_, '_>) {
         for &a in &group {
             for &b in &group {
                 if a != b {
-                    v.robots[a].windows[b].last_contact = t;
+                    let len = v.robots[a].journal.len();
+                    let w = &mut v.robots[a].windows[b];
+                    w.last_contact = t;
+                    w.contact_journal = len;
                 }
             }
         }

@@ -62,6 +62,9 @@ pub struct PairWindow {
     pub corridor: Vec<Cell>,
     /// Last step at which the two were in communication.
     pub last_contact: u64,
+    /// Robot `i`'s journal length right after that contact's exchange: what it learned
+    /// since is what `j` cannot have from it.
+    pub contact_journal: usize,
     /// Whether robot `i` went for this window (took a detour, a slack route or a forced
     /// rendezvous).
     pub pursued: bool,
@@ -220,6 +223,7 @@ impl Robot {
                     missed: 0,
                     corridor: Vec::new(),
                     last_contact: 0,
+                    contact_journal: 0,
                     pursued: false,
                     reached: false,
                     dropped: false,

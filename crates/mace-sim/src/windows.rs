@@ -27,6 +27,9 @@ pub enum WhyNot {
     /// The pair's last meeting exchanged nothing and the robot had learned nothing since,
     /// so it explored instead (MACE's progress rule).
     NothingNew,
+    /// `mace-value`: the meeting was not worth its trip and wait (what the robot learned
+    /// that the partner needs, against what both would learn in those steps).
+    NotWorth,
     /// It planned while the window was open and the detour test found no route to the
     /// corridor within the budget plus the slack.
     NoRoute,
@@ -78,6 +81,7 @@ names!(WindowKind { Window => "window", Meeting => "meeting" });
 names!(WhyNot {
     NoCorridor => "no_corridor",
     NothingNew => "nothing_new",
+    NotWorth => "not_worth",
     NoRoute => "no_route",
     OtherWindow => "other_window",
     NotReplanning => "not_replanning",
@@ -185,6 +189,9 @@ impl WindowRecord {
 pub(crate) struct Reasons {
     /// The detour test ran for this window and found no route.
     pub no_route: bool,
+    /// The value-weighed pursuit (`mace-value`) found the meeting not worth its trip and
+    /// wait.
+    pub not_worth: bool,
     /// It served another window while this one was open.
     pub other_window: bool,
     /// The pair's last meeting exchanged nothing and the robot had learned nothing since,
@@ -302,6 +309,8 @@ impl PendingWindow {
                 Some(WhyNot::NoCorridor)
             } else if why.nothing_new {
                 Some(WhyNot::NothingNew)
+            } else if why.not_worth {
+                Some(WhyNot::NotWorth)
             } else if why.no_route {
                 Some(WhyNot::NoRoute)
             } else if why.other_window {

@@ -459,12 +459,19 @@ fn plans_reach_linked_teammates_in_the_step_they_are_made() {
 #[test]
 fn every_mace_strategy_finishes_the_map_that_once_locked_it_up() {
     let truth = mace_core::mapgen::generate_scaled("maze", 120, 160, Some(1380)).unwrap().unwrap();
-    let scaled = config_for(&truth);
-    assert_eq!((scaled.windows.interval_steps, scaled.windows.lookahead_steps), (85, 34));
+    let defaults = config_for(&truth);
+    let mut then = defaults.clone();
+    (then.windows.interval_steps, then.windows.lookahead_steps, then.windows.missed_limit) =
+        (85, 34, 2);
     let start = start_cell(&truth, 0).unwrap();
-    for strategy in Strategy::registered().into_iter().filter(|s| s.name().starts_with("mace")) {
-        let trial = Trial::new("maze-1380", &truth, start, &scaled, strategy, 0).unwrap();
-        let result = trial.run(&mut ());
-        assert!(result.finished, "{} did not finish: {result:?}", strategy.name());
+    for cfg in [&then, &defaults] {
+        for strategy in Strategy::registered().into_iter().filter(|s| s.name().starts_with("mace"))
+        {
+            let trial = Trial::new("maze-1380", &truth, start, cfg, strategy, 0).unwrap();
+            let result = trial.run(&mut ());
+            let w = &cfg.windows;
+            let name = strategy.name();
+            assert!(result.finished, "{name}, Δc {}: did not finish: {result:?}", w.interval_steps);
+        }
     }
 }

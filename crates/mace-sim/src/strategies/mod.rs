@@ -27,6 +27,7 @@ registry! {
     mace_frontier,
     mace_cap,
     mace_adaptive,
+    mace_value,
 }
 
 mod registry;

@@ -38,10 +38,11 @@ pub const TUNING_SEEDS: std::ops::Range<u64> = 100..120;
 /// The paper's seed count; its figures are compared with seeds 0–19 of the same run.
 pub const PAPER_SEEDS: u64 = 20;
 
-/// The strategies `--ablation` adds, in report order: each MACE variant alone, then their
-/// chosen combination (`docs/strategies.md`).
-pub const ABLATION: [&str; 5] =
-    ["mace-anchor", "mace-partner", "mace-frontier", "mace-cap", "mace-adaptive"];
+/// The strategies `--ablation` adds, in report order: each MACE variant alone, their chosen
+/// combination, then value-weighed pursuit, which came after the combination was chosen
+/// (`docs/strategies.md`).
+pub const ABLATION: [&str; 6] =
+    ["mace-anchor", "mace-partner", "mace-frontier", "mace-cap", "mace-adaptive", "mace-value"];
 
 /// The ablation's run directory inside `--out`.
 pub const ABLATION_DIR: &str = "ablation";
@@ -83,7 +84,7 @@ pub struct Args {
     #[arg(long)]
     pub report_only: bool,
     /// Also run the MACE variants (mace-anchor, mace-partner, mace-frontier, mace-cap,
-    /// mace-adaptive) on the same maps and seeds into --out/ablation, and add an "Ablation"
+    /// mace-adaptive, mace-value) on the same maps and seeds into --out/ablation, and add an "Ablation"
     /// section to results.md comparing each with MACE, Opportunistic and Rendezvous.
     #[arg(long)]
     pub ablation: bool,

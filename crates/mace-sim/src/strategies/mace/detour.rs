@@ -16,7 +16,7 @@ use crate::config::SimConfig;
 use crate::explore;
 use crate::event::Event;
 use crate::robot::{Target, TargetKind};
-use crate::strategies::{mace_cap, mace_partner};
+use crate::strategies::{mace_cap, mace_partner, mace_value};
 use crate::view::{Route, TrialView};
 use crate::workspace::Workspace;
 use mace_core::frontier::Frontier;
@@ -66,7 +66,15 @@ pub(super) fn plan(
         v.ws.frontiers.clear();
     }
     measure_corridors(&mut v.robots[i], v.ws, t);
-    for (k, &(_, _, _, j)) in open.iter().enumerate() {
+    for (k, &(unforced, _, _, j)) in open.iter().enumerate() {
+        // Variant: an unforced window is pursued only when the meeting is worth its cost.
+        if let Some(ratio) = var.value_ratio
+            && unforced
+            && not_worth(v, i, j, ratio)
+        {
+            log.window(i, j).reasons(i).not_worth = true;
+            continue;
+        }
         if let Some(route) = detour(v, i, j, var) {
             log.window(i, j).pursue(i);
             for &(_, _, _, later) in &open[k + 1..] {
@@ -90,6 +98,18 @@ pub(super) fn plan(
         v.events.push(Event::RobotDone { robot: i });
     }
     target.map(Route::new)
+}
+
+/// Whether the window of `i` with `j` is not worth its trip and wait at `ratio`
+/// ([`mace_value::worth`]), the trip measured just now.
+fn not_worth(v: &TrialView<'_, '_>, i: usize, j: usize, ratio: f64) -> bool {
+    let r = &v.robots[i];
+    let cfg = v.p.cfg;
+    let geom = r.belief.geometry();
+    let radius_cells = cfg.exploration.region_radius_m / geom.resolution_m();
+    let steps = r.windows[j].dist_cells / v.p.speed_cells + cfg.windows.wait_steps as f64;
+    let worth = mace_value::worth(r, j, v.t, steps, radius_cells, geom);
+    mace_value::not_worth_it(worth, ratio)
 }
 
 /// The detour decision for teammate `j` (after `explore::prepare`): `Some(target)` with its

@@ -30,8 +30,8 @@
 //! - [`log`]: the window records, which no decision reads.
 //!
 //! The variants' mechanisms live in the variants' own files next to their registry entries
-//! (`mace_anchor.rs`, `mace_partner.rs`, `mace_frontier.rs`, `mace_cap.rs`, and the
-//! combination `mace_adaptive.rs`); the core calls them where a [`Variants`] switch is on.
+//! (`mace_anchor.rs`, `mace_partner.rs`, `mace_frontier.rs`, `mace_cap.rs`, `mace_value.rs`,
+//! and the combination `mace_adaptive.rs`); the core calls them where a [`Variants`] switch is on.
 
 mod corridors;
 mod detour;
@@ -93,6 +93,8 @@ pub(super) struct Variants {
     pub frontier_weight: Option<f64>,
     /// Drop a mandatory trip longer than this fraction of `Δc`.
     pub cap_fraction: Option<f64>,
+    /// Pursue an unforced window only when its value reaches this multiple of its cost.
+    pub value_ratio: Option<f64>,
 }
 
 impl Variants {
@@ -103,6 +105,7 @@ impl Variants {
         partner_aware: false,
         frontier_weight: None,
         cap_fraction: None,
+        value_ratio: None,
     };
 
     /// The mechanisms `v` switches on, with its parameters.
@@ -112,6 +115,7 @@ impl Variants {
             partner_aware: v.partner_aware,
             frontier_weight: v.frontier_preference.then_some(v.frontier_weight),
             cap_fraction: v.cap_trips.then_some(v.cap_fraction),
+            value_ratio: v.value_weighing.then_some(v.value_ratio),
         }
     }
 }

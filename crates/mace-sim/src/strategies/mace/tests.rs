@@ -339,3 +339,16 @@ fn pair_indices_are_distinct() {
     }
     assert_eq!(seen, (0..6).collect::<Vec<_>>());
 }
+
+#[test]
+fn value_weighed_pursuit_declines_a_meeting_with_nothing_to_give() {
+    let truth = ascii::parse(ROOM).unwrap().truth;
+    let corridor = vec![Cell::new(48, 2), Cell::new(49, 2)];
+    let value = Variants { value_ratio: Some(1.0), ..Variants::PAPER };
+    // The cheap detour the paper's MACE takes (`a_cheap_detour_is_taken`), but robot 0 has
+    // learned nothing since it last talked to robot 1: it explores instead.
+    let (t, _) = scenario_with(&truth, corridor, 50, &value, |r| {
+        r.windows[1].contact_journal = r.journal.len();
+    });
+    assert_eq!(t.map(|t| t.kind), Some(TargetKind::Frontier), "{t:?}");
+}
