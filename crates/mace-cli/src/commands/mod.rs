@@ -9,6 +9,7 @@ pub mod maps;
 pub mod merge;
 pub mod run;
 pub mod scen;
+pub mod tune;
 pub mod vop;
 
 use std::io::Write;
@@ -36,6 +37,11 @@ pub enum Command {
     Run(run::Args),
     /// Combine the shard directories of a `mace run --shard K/N` sweep.
     Merge(merge::Args),
+    /// Tune MACE's window parameters (Δc, δ, missed_limit) for a map on tuning seeds
+    /// (100-119 by default): a grid in two stages, the lowest mean finish among active
+    /// configurations, written as a `windows:` overlay for `mace run --config`. Exits 3 when
+    /// no configuration was active (nothing chosen).
+    Tune(tune::Args),
 }
 
 /// A count on the command line (`--seeds`, `--threads`, `--seed-base`): a whole number. With
@@ -86,5 +92,6 @@ pub fn run(command: &Command, out: &mut dyn Write) -> anyhow::Result<ExitCode> {
         }
         Command::Run(args) => run::run(args, out),
         Command::Merge(args) => merge::run(args, out),
+        Command::Tune(args) => tune::run(args, out),
     }
 }

@@ -473,7 +473,7 @@ fn start_fresh(args: &Args, command: String) -> anyhow::Result<(RunPlan, PathBuf
 /// What `mace run` says about a map before its trials: size, resolution, where the config
 /// came from and the values that shape a run, then — when the planning lattice alone splits
 /// the true map's free space — a note that `G_move` bridges it.
-fn describe_map(m: &PlanMap) -> Vec<String> {
+pub(crate) fn describe_map(m: &PlanMap) -> Vec<String> {
     let e = &m.entry;
     let c = &e.config;
     let res = e.resolution_m;
@@ -546,7 +546,7 @@ fn check_seeds(seed_base: u64, seeds: u64) -> anyhow::Result<()> {
 
 /// Runs one trial, writing its log when the plan asks for one and publishing its steps to
 /// `slot` for the progress display.
-fn run_trial(
+pub(crate) fn run_trial(
     plan: &RunPlan,
     dir: &Path,
     spec: &TrialSpec,
