@@ -239,7 +239,8 @@ pub fn read_trials(dir: &Path) -> anyhow::Result<BTreeMap<TrialId, Outcome>> {
         Some(end) => &text[..=end],
         None => "",
     };
-    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(complete.as_bytes());
+    let mut reader =
+        csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(complete.as_bytes());
     let mut out = BTreeMap::new();
     for (k, rec) in reader.records().enumerate() {
         let rec = rec.map_err(|e| bad_input(format!("{}: {e}", path.display())))?;

@@ -492,6 +492,7 @@ pub fn run_with(args: &Args, out: &mut dyn Write, command: &str) -> anyhow::Resu
         reference: !args.no_reference,
     };
     let dir = &args.out;
+    let mut manifest = manifest;
     let done = if args.resume {
         let theirs = TuneManifest::read(dir)?;
         if let Some(field) = manifest.difference(&theirs) {
@@ -503,6 +504,8 @@ pub fn run_with(args: &Args, out: &mut dyn Write, command: &str) -> anyhow::Resu
                 theirs.command
             )));
         }
+        // The reports name the command that made the directory.
+        manifest.command = theirs.command;
         files::read_trials(dir)?
     } else {
         check_out_is_free(dir)?;

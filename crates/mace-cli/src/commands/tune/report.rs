@@ -116,16 +116,21 @@ fn rule_text() -> &'static str {
 }
 
 fn chosen_table(m: &TuneManifest, outcomes: &[Outcome]) -> String {
-    let mut s = String::from(
-        "| map | strategy | `Δc` (steps) | `δ` (steps) | `missed_limit` | mean finish | vs \
-         Opportunistic | seeds | overlay |\n|---|---|---|---|---|---|---|---|---|\n",
+    let (vs_head, vs_rule) = if m.reference { (" vs Opportunistic |", "---|") } else { ("", "") };
+    let mut s = format!(
+        "| map | strategy | `Δc` (steps) | `δ` (steps) | `missed_limit` | mean finish |{vs_head} \
+         seeds | overlay |\n|---|---|---|---|---|---|{vs_rule}---|---|\n",
     );
     for o in outcomes {
         match &o.chosen {
             Some(r) => {
-                let vs = r.vs_opportunistic_pct().map_or("-".to_string(), fmt_pct);
+                let vs = if m.reference {
+                    format!(" {} |", r.vs_opportunistic_pct().map_or("-".to_string(), fmt_pct))
+                } else {
+                    String::new()
+                };
                 s.push_str(&format!(
-                    "| {} | {} | {} | {} | {} | {} | {vs} | {} | `{}` |\n",
+                    "| {} | {} | {} | {} | {} | {} |{vs} {} | `{}` |\n",
                     o.map,
                     o.strategy.name(),
                     r.point.interval_steps,
@@ -137,9 +142,10 @@ fn chosen_table(m: &TuneManifest, outcomes: &[Outcome]) -> String {
                 ));
             }
             None => s.push_str(&format!(
-                "| {} | {} | — | — | — | no active configuration | | {} | — |\n",
+                "| {} | {} | — | — | — | no active configuration |{} {} | — |\n",
                 o.map,
                 o.strategy.name(),
+                if m.reference { " |" } else { "" },
                 seed_range(m.seed_base, m.seeds)
             )),
         }
