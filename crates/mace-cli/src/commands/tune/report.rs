@@ -61,7 +61,7 @@ pub fn markdown(
                 rule_text(),
             ));
         }
-        Page::Docs => s.push_str(&docs_preamble(m, &names, &all, &screen)),
+        Page::Docs => s.push_str(&docs_preamble(m, &all, &screen)),
     }
     s.push_str("## Chosen values\n\n");
     s.push_str(&chosen_table(m, outcomes));
@@ -192,8 +192,19 @@ fn config_table(strategy: Strategy, rows: &[&(Row, Marks)], reference: bool) -> 
 }
 
 /// The explanation sections of docs/tuning.md, describing what `mace tune` did.
-fn docs_preamble(m: &TuneManifest, names: &[&str], all: &str, screen: &str) -> String {
-    let maps = names.join(",");
+fn docs_preamble(m: &TuneManifest, all: &str, screen: &str) -> String {
+    let maps = m.maps.iter().map(|t| t.map.spec.as_str()).collect::<Vec<_>>().join(",");
+    let seeds_note = if m.seed_base >= super::REPORTED_SEEDS_END {
+        format!(
+            "every choice below was made on **other seeds**, {all}. Nothing was tuned on seeds \
+             0–99."
+        )
+    } else {
+        format!(
+            "the choices below were made on seeds {all}, which **overlap** them \
+             (`--allow-reported-seeds`): do not report results on those seeds with these values."
+        )
+    };
     let stages = if m.stages == 2 {
         format!(
             "**Stages.** Stage 1 screens `Δc` ∈ {{1, 2, 3}} × `Δc0`, `δ` ∈ {{0.15, 0.3}} × `Δc`, \
@@ -212,8 +223,7 @@ fn docs_preamble(m: &TuneManifest, names: &[&str], all: &str, screen: &str) -> S
         "# Tuning the window parameters\n\n\
          This page is written by `mace tune` (`{}`); the run directory holds the same tables \
          as `tuning.csv` and every trial in `trials.csv`. The reported experiment \
-         ([`results.md`](results.md)) runs seeds 0–99; every choice below was made on **other \
-         seeds**, {all}. Nothing was tuned on seeds 0–99.\n\n\
+         ([`results.md`](results.md)) runs seeds 0–99; {seeds_note}\n\n\
          ## What was tuned and why\n\n\
          The paper adjusts `Δc` and `δ` per map \"to reflect the relative time required to \
          traverse each environment\" (Sec. V-A). A map's config starts from \
