@@ -110,7 +110,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', value_name = "N", value_parser = super::whole_number, allow_negative_numbers = true)]
     pub missed_limit: Vec<u64>,
     /// `Δc0`, the untuned `Δc` the default grid and stage 2's steps are multiples of
-    /// [default: a --config/--set value of windows.interval_steps, else the defaults scaled to
+    /// [default: a --config/--set value of windows.interval_steps, else 150 steps scaled to
     /// the map's size — the maze's 150, not its shipped tuned 450].
     #[arg(long, value_name = "STEPS", value_parser = super::whole_number, allow_negative_numbers = true)]
     pub base_interval: Option<u64>,
@@ -183,8 +183,9 @@ pub fn stage1_axes(args: &Args, base: u64) -> anyhow::Result<Axes> {
 }
 
 /// `Δc0` of `map` and where it came from: `--base-interval`, else a `--config`/`--set`
-/// value of `windows.interval_steps`, else the defaults scaled to the map's size (the
-/// untuned value; a shipped map's config holds the tuned one).
+/// value of `windows.interval_steps`, else `k` × 150 steps, the untuned reference scaled to
+/// the map's size (`k` its scale; a shipped map's config holds the tuned value, and the
+/// defaults of a map without a config the fit to the tuned maps).
 fn base_interval(args: &Args, map: &PlanMap) -> (u64, String) {
     if let Some(b) = args.base_interval {
         return (b, "--base-interval".to_string());
@@ -198,9 +199,10 @@ fn base_interval(args: &Args, map: &PlanMap) -> (u64, String) {
     if given {
         return (map.entry.config.windows.interval_steps, "the --config/--set value".to_string());
     }
-    let g = map.truth.geometry();
-    let scaled = mace_sim::SimConfig::scaled_for(g.extent_m(), g.resolution_m());
-    (scaled.windows.interval_steps, "the defaults scaled to the map size".to_string())
+    use mace_sim::config::{REFERENCE_INTERVAL_STEPS, map_scale};
+    let k = map_scale(map.truth.geometry().extent_m());
+    let scaled = ((REFERENCE_INTERVAL_STEPS as f64 * k).round() as u64).max(1);
+    (scaled, "150 steps scaled to the map size".to_string())
 }
 
 /// The point the map's config itself has (the reference's trial key).

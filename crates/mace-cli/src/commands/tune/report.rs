@@ -229,7 +229,9 @@ fn docs_preamble(m: &TuneManifest, all: &str, screen: &str) -> String {
          traverse each environment\" (Sec. V-A). A map's config starts from \
          `SimConfig::scaled_for(map size)` (every length and time scaled by the map's \
          diagonal against the 250 m maze; see [`config.md`](config.md)); the grid is relative \
-         to that untuned `Δc`, called `Δc0` below (the maze's 150 steps). Only three window \
+         to the untuned `Δc` of 150 steps scaled the same way, called `Δc0` below (the maze's \
+         150 steps; the window defaults of a map without a config are the fit to what this \
+         protocol chose on the shipped maps). Only three window \
          parameters are tuned per map:\n\n\
          - `windows.interval_steps` (`Δc`) — also the Rendezvous meeting interval (the paper \
          uses one `Δc` for both), so Rendezvous runs with the same value;\n\
