@@ -79,6 +79,13 @@ pub struct PairWindow {
     pub dist_cells: f64,
     /// Step at which `dist_cells` was measured.
     pub dist_step: u64,
+    /// Robot `i`'s journal length right after its last meeting with `j` (`None` before the
+    /// first): a meeting after which both journals are still that long exchanged nothing.
+    pub met_journal: Option<usize>,
+    /// The last meeting exchanged nothing new, and robot `i` has learned nothing since
+    /// (its journal is still `met_journal` long): it does not go for this window
+    /// (`schedule::is_open`), so empty meetings cannot keep it from exploring.
+    pub idle: bool,
 }
 
 /// A robot standing still to meet someone.
@@ -222,6 +229,8 @@ impl Robot {
                     dropped: false,
                     dist_cells: f64::INFINITY,
                     dist_step: 0,
+                    met_journal: None,
+                    idle: false,
                 })
                 .collect(),
             wait: None,

@@ -24,6 +24,9 @@ pub enum WindowKind {
 pub enum WhyNot {
     /// The pair had no corridor, so the window never opened for planning.
     NoCorridor,
+    /// The pair's last meeting exchanged nothing and the robot had learned nothing since,
+    /// so it explored instead (MACE's progress rule).
+    NothingNew,
     /// `mace-value`: the meeting was not worth its trip and wait (what the robot learned
     /// that the partner needs, against what both would learn in those steps).
     NotWorth,
@@ -77,6 +80,7 @@ macro_rules! names {
 names!(WindowKind { Window => "window", Meeting => "meeting" });
 names!(WhyNot {
     NoCorridor => "no_corridor",
+    NothingNew => "nothing_new",
     NotWorth => "not_worth",
     NoRoute => "no_route",
     OtherWindow => "other_window",
@@ -190,6 +194,9 @@ pub(crate) struct Reasons {
     pub not_worth: bool,
     /// It served another window while this one was open.
     pub other_window: bool,
+    /// The pair's last meeting exchanged nothing and the robot had learned nothing since,
+    /// so it did not go (MACE's progress rule).
+    pub nothing_new: bool,
 }
 
 /// A window or meeting being recorded while it is scheduled.
@@ -300,6 +307,8 @@ impl PendingWindow {
                 None
             } else if !corridor {
                 Some(WhyNot::NoCorridor)
+            } else if why.nothing_new {
+                Some(WhyNot::NothingNew)
             } else if why.not_worth {
                 Some(WhyNot::NotWorth)
             } else if why.no_route {

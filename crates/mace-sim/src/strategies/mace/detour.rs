@@ -10,7 +10,7 @@
 //! trip that is too long ([`mace_cap::exceeds_cap`]).
 
 use super::log::WindowLog;
-use super::schedule::{is_open, measure_corridors};
+use super::schedule::{is_idle, is_open, measure_corridors};
 use super::{Variants, is_forced, pair_index};
 use crate::config::SimConfig;
 use crate::explore;
@@ -36,6 +36,9 @@ pub(super) fn plan(
     let speed = v.p.speed_cells;
     let r = &v.robots[i];
     let n = r.windows.len();
+    for j in (0..n).filter(|&j| j != i && is_idle(r, j)) {
+        log.window(i, j).reasons(i).nothing_new = true;
+    }
     // Mandatory rendezvous first, in pair order (every robot applies the same order, so the
     // two robots of the lowest forced pair go for each other); then the other open windows,
     // the teammate out of contact longest first.
@@ -155,7 +158,10 @@ fn detour(v: &mut TrialView<'_, '_>, i: usize, j: usize, var: &Variants) -> Opti
     let cands = candidates(ws, free, &sinks, budget, cfg);
     let nodes = Nodes { robot: r.pos, frontiers: &ws.frontiers, cands: &cands, sinks: &sinks };
     let (kf, n) = (nodes.kf(), nodes.len());
-    let dist = distances(&nodes, ws, budget);
+    // `candidates` computed the sink fields only with a budget and frontiers; otherwise they
+    // hold an earlier detour's fields and must not be read.
+    let fresh = budget > 0.0 && !ws.frontiers.is_empty();
+    let dist = distances(&nodes, ws, fresh);
     let mut prizes = vec![0.0f64; n];
     for (slot, &(prize, _)) in cands.iter().enumerate() {
         prizes[1 + slot] = prize;
@@ -287,9 +293,9 @@ impl Nodes<'_> {
 /// bound the fields give (triangle inequality through the robot and each sink, and the
 /// octile distance), which is exact along a corridor and optimistic around corners — the
 /// route is re-solved after every frontier, and its first leg and last leg are exact. The
-/// sink fields are read only with a positive `budget`, as [`candidates`] left them (it
-/// computes them only when there are frontiers too).
-fn distances(nodes: &Nodes<'_>, ws: &Workspace, budget: f64) -> Vec<f64> {
+/// sink fields are read only when `fresh` ([`candidates`] computed them for these sinks:
+/// with a positive budget and frontiers); otherwise sink-to-sink distances are octile.
+fn distances(nodes: &Nodes<'_>, ws: &Workspace, fresh: bool) -> Vec<f64> {
     let (kf, ks, n) = (nodes.kf(), nodes.sinks.len(), nodes.len());
     let cell_of = |node: usize| nodes.cell(node);
     let mut dist = vec![0.0f64; n * n];
@@ -300,9 +306,9 @@ fn distances(nodes: &Nodes<'_>, ws: &Workspace, budget: f64) -> Vec<f64> {
             ws.robot_field.cells_at(cb)
         } else if b == 0 {
             ws.robot_field.cells_at(ca)
-        } else if a > kf && budget > 0.0 {
+        } else if a > kf && fresh {
             ws.sink_fields[a - 1 - kf].cells_at(cb)
-        } else if b > kf && budget > 0.0 {
+        } else if b > kf && fresh {
             ws.sink_fields[b - 1 - kf].cells_at(ca)
         } else {
             ca.octile_cells(cb)

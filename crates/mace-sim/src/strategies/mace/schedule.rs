@@ -61,6 +61,13 @@ pub(super) fn on_contact(
                 v.events.push(Event::WindowSuccess { a, b });
             }
             if open || map_changed {
+                // Nothing new: both journals are as long as right after the pair's last
+                // meeting, so neither learned anything since and this exchange gave nothing.
+                let idle = open
+                    && [(a, b), (b, a)].iter().all(|&(me, other)| {
+                        v.robots[me].windows[other].met_journal
+                            == Some(v.robots[me].journal.len())
+                    });
                 for (me, other) in [(a, b), (b, a)] {
                     let r = &mut v.robots[me];
                     let w = &mut r.windows[other];
@@ -73,6 +80,8 @@ pub(super) fn on_contact(
                     w.pursued = false;
                     w.reached = false;
                     w.dropped = false;
+                    w.met_journal = Some(r.journal.len());
+                    w.idle = idle;
                     release(r, other);
                 }
                 rescheduled.push((a, b, open));
@@ -145,9 +154,15 @@ const DEPARTURE_MARGIN_STEPS: f64 = 2.0;
 /// `t > t_c − δ` (Algorithm 1), or, for a mandatory rendezvous, when the corridor is so far
 /// that the robot must leave now to be there by `t_c` (its last measured distance plus what
 /// it may have driven since).
+///
+/// Never while the window is *idle* for the robot: the pair's last meeting exchanged nothing
+/// and the robot has learned nothing since (`PairWindow::idle`). This is what guarantees
+/// progress: without new cells, exchanges end once every map in reach is equal, meetings
+/// then exchange nothing, and a robot only goes for a window again after it has sensed or
+/// received something — so it explores in between, mandatory rendezvous included.
 pub(super) fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimConfig) -> bool {
     let w = &r.windows[j];
-    if w.corridor.is_empty() {
+    if w.corridor.is_empty() || is_idle(r, j) {
         return false;
     }
     if within_lookahead(w.t_c, t, cfg) {
@@ -157,6 +172,13 @@ pub(super) fn is_open(r: &Robot, j: usize, t: u64, speed_cells: f64, cfg: &SimCo
         let bound = w.dist_cells + (t - w.dist_step) as f64 * speed_cells;
         t as f64 + bound / speed_cells + DEPARTURE_MARGIN_STEPS >= w.t_c as f64
     }
+}
+
+/// Whether the window of `r` with `j` is idle: the last meeting exchanged nothing new and
+/// `r` has learned nothing since.
+pub(super) fn is_idle(r: &Robot, j: usize) -> bool {
+    let w = &r.windows[j];
+    w.idle && w.met_journal == Some(r.journal.len())
 }
 
 /// `t > t_c − δ`: the window at `t_c` is within the lookahead at `t`.

@@ -5,7 +5,7 @@
 use super::corridors::update_corridors;
 use super::detour::plan;
 use super::log::WindowLog;
-use super::schedule::{before_plan, close_windows, is_open};
+use super::schedule::{before_plan, close_windows, is_open, on_contact};
 use super::{Variants, is_forced, pair_index};
 use crate::Trial;
 use crate::config::{CorridorAnchor, FrontierConfig, SimConfig, WindowConfig};
@@ -162,6 +162,53 @@ fn a_dropped_trip_is_missed_and_no_longer_interrupts() {
     assert_eq!(w.missed, cfg.windows.missed_limit + 1, "missed");
     assert!(!w.dropped, "the next window starts afresh");
     assert_eq!(v.robots[1].windows[0].missed, w.missed);
+}
+
+#[test]
+fn a_meeting_that_exchanges_nothing_stops_the_pursuit_until_something_is_learned() {
+    let truth = ascii::parse(ROOM).unwrap().truth;
+    let cfg = two_in_the_room();
+    let mut trial = Trial::new("room", &truth, Cell::new(10, 2), &cfg, Strategy::Mace, 0).unwrap();
+    let (_, mut v) = trial.split();
+    let mut log = WindowLog::new(&cfg, truth.geometry());
+    let corridor = |v: &mut crate::view::TrialView<'_, '_>| {
+        for k in 0..2 {
+            let w = &mut v.robots[k].windows[1 - k];
+            w.corridor = vec![Cell::new(78, 2)];
+            w.missed = cfg.windows.missed_limit + 1;
+        }
+    };
+    // The first meeting at an open window: nothing to compare with yet.
+    v.t = 10;
+    v.robots[0].windows[1].t_c = 40;
+    v.robots[1].windows[0].t_c = 40;
+    on_contact(&mut v, &mut log, &[0, 1], false, &Variants::PAPER);
+    corridor(&mut v);
+    assert!(!v.robots[0].windows[1].idle);
+    assert!(is_forced(&v.robots[0], 1, &cfg));
+    // The next, open again, with neither journal grown: nothing was exchanged, and neither
+    // robot goes for the pair's window, mandatory or not.
+    v.t = 60;
+    on_contact(&mut v, &mut log, &[0, 1], false, &Variants::PAPER);
+    corridor(&mut v);
+    let t_c = v.robots[0].windows[1].t_c;
+    v.t = t_c;
+    for k in 0..2 {
+        assert!(v.robots[k].windows[1 - k].idle, "robot {k}");
+        assert!(!is_open(&v.robots[k], 1 - k, v.t, v.p.speed_cells, &cfg), "robot {k}");
+    }
+    // Robot 0 learns a cell: it goes again; robot 1, which learned nothing, still does not.
+    let cell = (0..truth.geometry().len())
+        .find(|&i| v.robots[0].belief.at(i) == Belief::Unknown)
+        .unwrap();
+    v.robots[0].belief.set(cell, truth.at(cell).into());
+    v.robots[0].journal.push(cell as u32);
+    assert!(is_open(&v.robots[0], 1, v.t, v.p.speed_cells, &cfg));
+    assert!(!is_open(&v.robots[1], 0, v.t, v.p.speed_cells, &cfg));
+    // A meeting after that exchanges the cell: not idle.
+    on_contact(&mut v, &mut log, &[0, 1], false, &Variants::PAPER);
+    assert!(!v.robots[0].windows[1].idle);
+    assert!(!v.robots[1].windows[0].idle);
 }
 
 /// Robot 0 knowing the whole room, regions and plans set, the corridor of pair (0, 1)
