@@ -1,10 +1,13 @@
 //! Criterion bench of the VOP heuristic on the size the simulation meets at a communication
-//! window: 50 frontiers and 3 corridor sinks, Euclidean in a 200 m x 200 m square. It does
-//! not bench the exact solver, which the simulation never calls.
+//! window: 50 frontiers and 3 corridor sinks, Euclidean in a 200 m x 200 m square; and on the
+//! 40 scored instances of `mace_core::orienteering::random` (14 frontiers, 3 sinks), the
+//! family the quality test compares with the exact optimum. It does not bench the exact
+//! solver, which the simulation never calls.
 //!
 //! Run: `cargo bench -p mace-benches --bench orienteering`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use mace_core::orienteering::random::{SCORED_INSTANCES, scored_instances};
 use mace_core::orienteering::{SolveOptions, VopInstance, VopWorkspace};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -74,6 +77,15 @@ fn bench_heuristic(c: &mut Criterion) {
             )
             .expect("the bench instance is valid");
             workspace.solve(&built, &options)
+        })
+    });
+    // One iteration solves all 40 scored instances; divide by 40 for the time per solve.
+    let family = scored_instances();
+    group.bench_function(format!("solve_scored_family_{SCORED_INSTANCES}"), |b| {
+        b.iter(|| {
+            for inst in &family {
+                black_box(workspace.solve(black_box(inst), &options));
+            }
         })
     });
     group.finish();

@@ -11,6 +11,8 @@
 //! - [`exact`]: dynamic programming over subsets of prize nodes, for small instances (tests,
 //!   verification by users).
 //! - [`instance`]: the JSON instance format read by `mace vop solve`.
+//! - [`random`]: a seeded family of random detour-shaped instances, scored by the quality
+//!   test and timed by the bench.
 //!
 //! It deliberately knows nothing about grids or robots: the caller builds the distance matrix
 //! (the simulation from Dijkstra passes on `G_move`) and maps node indices back to places.
@@ -29,6 +31,7 @@
 pub mod exact;
 pub mod heuristic;
 pub mod instance;
+pub mod random;
 
 pub use exact::{EXACT_MAX_PRIZE_NODES, solve_exact};
 pub use heuristic::{SolveOptions, VopWorkspace, solve};
