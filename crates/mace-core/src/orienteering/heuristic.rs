@@ -1,8 +1,21 @@
-//! The VOP heuristic the simulation runs at every communication window: construction by
-//! insertion (best prize per added length, cheapest position, budget kept) alternating with
-//! 2-opt on the route's interior and prize-raising exchanges, tried for the nearest few
-//! sinks. It never returns a route over budget. It does not guarantee optimality;
-//! [`super::exact`] does, for small instances.
+//! The VOP heuristic the simulation runs at every communication window. It never returns a
+//! route over budget and does not guarantee optimality; [`super::exact`] does, for small
+//! instances.
+//!
+//! For each of the nearest few sinks it builds one route by a local search: cheapest
+//! insertion by best prize per added length while the budget allows, alternating with 2-opt
+//! on the route's interior and the prize-raising one-for-one exchange. The route is then
+//! polished by *drop-and-refill*: each visited node in turn is taken out and kept out while
+//! the local search refills the route, then let back in; the result is kept if it is better.
+//! The best route over the sinks wins (prize, then length, then node sequence), so the
+//! answer is deterministic.
+//!
+//! On the scored random family of [`super::random`] (14 frontiers, 3 sinks) insertion,
+//! 2-opt and exchange alone reach 98.0 % of the optimal prize on the mean and 83.4 % on the
+//! worst instance; with drop-and-refill, 99.8 % and 95.6 % (`docs/performance.md`). Tried
+//! and left out, because on that family they cost time without raising the worst case:
+//! more construction criteria (squared prize, or squared length, per added length), or-opt
+//! segment moves, and moving the route's end to a nearer sink.
 
 use super::{RouteKind, Solution, VopInstance, compare_routes};
 use std::cmp::Ordering;
@@ -29,12 +42,16 @@ impl Default for SolveOptions {
 pub struct VopWorkspace {
     /// Route under construction.
     route: Vec<usize>,
-    /// Best route over the sinks tried so far.
+    /// Best route found so far.
     best: Vec<usize>,
-    /// Copy of `route` before a 2-opt pass or an exchange, restored if it must be undone.
+    /// Copy of `route` before a move, restored if it must be undone.
     saved: Vec<usize>,
+    /// The route drop-and-refill tries to beat, restored when a try fails.
+    incumbent: Vec<usize>,
     /// `in_route[v]`: node `v` is on `route`. Reset by walking `route`, not the whole vec.
     in_route: Vec<bool>,
+    /// `banned[v]`: node `v` may not be inserted or exchanged in (drop-and-refill).
+    banned: Vec<bool>,
     /// `pos_of[v]`: index of `v` in `route` (meaningful only while `in_route[v]`).
     pos_of: Vec<usize>,
     /// Cheapest insertion of each unvisited prize node: the route node after which it would
@@ -47,7 +64,8 @@ pub struct VopWorkspace {
 }
 
 /// A 2-opt move must shorten the route by more than this fraction of its length, so
-/// rounding noise cannot make the search cycle.
+/// rounding noise cannot make the search cycle. Drop-and-refill keeps an equal-prize result
+/// only if it is shorter by this fraction too.
 const TWO_OPT_RTOL: f64 = 1e-12;
 
 /// Relative room given to rounding when a candidate is screened against the budget; the
@@ -85,8 +103,11 @@ impl VopWorkspace {
     ///    back to 2;
     /// 4. try the best *exchange*: one route node out, an unvisited node of higher prize in
     ///    at its cheapest position, within budget. If one exists, apply it and go back to 2;
-    ///    else the route is final. (Insertion + 2-opt alone reach about 97.4 % of the
-    ///    optimal prize on the test suite's random instances; with the exchange, 99 %.)
+    /// 5. *drop-and-refill*: for the prize nodes of the route in turn, take the node out,
+    ///    run 2–4 with it banned; if that gained prize over the shortened route, run 2–4
+    ///    again with the node allowed, and keep the result if it has more prize than the
+    ///    route before the drop, or as much and is shorter; otherwise restore the route.
+    ///    Go on round the route until every node has failed once in a row.
     ///
     /// The best route over the sinks wins (prize, then length, then node sequence). Every
     /// length compared against the budget is summed afresh in route order, so the answer is
@@ -96,16 +117,17 @@ impl VopWorkspace {
     /// With `m` prize nodes, `r ≤ m + 2` nodes on the route and `s` sinks tried: an
     /// insertion costs `O(m + r)` thanks to cached cheapest positions (an `O(r)` rescan for
     /// the few nodes whose cached edge was split), a 2-opt move `O(r²)`, an exchange pass
-    /// and each cache refresh `O(m·r)`. Insertions and exchanges each raise the prize, so
-    /// there are at most `m` insertions between refreshes; in practice `O(s·m·r)` per
-    /// exchange, `O(s·m²·r)` in the worst case. Memory `O(n)` in the workspace, no
-    /// allocation after warm-up except the returned route. A seeded 50-frontier, 3-sink
-    /// Euclidean instance (route of 21 frontiers) solves in about 40 µs on one core of the
-    /// development machine (`cargo bench -p mace-benches --bench orienteering`).
+    /// and each cache refresh `O(m·r)`. One run of 2–4 is in practice `O(m·r)` per
+    /// exchange; drop-and-refill runs one to two of them per node tried, `r` tries per
+    /// improvement it keeps, and each kept change raises the prize or shortens the route,
+    /// so it ends. Memory `O(n)` in the workspace, no allocation after warm-up except the
+    /// returned route. Timings: `docs/performance.md`.
     pub fn solve(&mut self, instance: &VopInstance, options: &SolveOptions) -> Option<Solution> {
         let n = instance.len();
         self.in_route.clear();
         self.in_route.resize(n, false);
+        self.banned.clear();
+        self.banned.resize(n, false);
         self.pos_of.resize(n, 0);
         self.ins_after.resize(n, NO_EDGE);
         self.ins_cost.resize(n, f64::INFINITY);
@@ -114,45 +136,54 @@ impl VopWorkspace {
         let mut best: Option<(f64, f64)> = None;
         let tries = options.max_sinks.max(1);
         for &sink in instance.sinks_by_distance().iter().take(tries) {
-            let Some(length) = self.build_route(instance, sink) else {
+            let Some(length) = self.start_route(instance, sink) else {
                 continue;
             };
-            let prize = instance.route_prize(&self.route);
-            let better = match best {
-                None => true,
-                Some((best_prize, best_length)) => {
-                    compare_routes(prize, length, &self.route, best_prize, best_length, &self.best)
-                        == Ordering::Less
-                }
-            };
-            if better {
-                best = Some((prize, length));
-                self.best.clone_from(&self.route);
-            }
+            let length = self.improve(instance, length);
+            let length = self.drop_and_refill(instance, length);
+            offer(instance, &self.route, length, &mut best, &mut self.best);
         }
         let (prize, length) = best?;
         debug_assert!(instance.is_valid_route(&self.best));
         Some(Solution { kind: RouteKind::Budgeted, route: self.best.clone(), prize, length })
     }
 
-    /// Builds the route to `sink` in `self.route`; returns its length, or `None` if no
-    /// start route fits.
-    fn build_route(&mut self, inst: &VopInstance, sink: usize) -> Option<f64> {
+    /// Replaces `self.route` by `self.incumbent`, keeping `in_route` in step.
+    fn load_incumbent(&mut self) {
+        for &v in &self.route {
+            self.in_route[v] = false;
+        }
+        self.route.clone_from(&self.incumbent);
+        for &v in &self.route {
+            self.in_route[v] = true;
+        }
+    }
+
+    /// Sets `self.route` to the start route for `sink` (step 1 of [`VopWorkspace::solve`])
+    /// and returns its length, or `None` (route emptied) if no start route fits.
+    fn start_route(&mut self, inst: &VopInstance, sink: usize) -> Option<f64> {
         for &v in &self.route {
             self.in_route[v] = false;
         }
         self.route.clear();
         let source = inst.source();
-        self.route.extend([source, sink]);
         let mut length = inst.dist(source, sink);
-        if !inst.fits(length) {
+        if inst.fits(length) {
+            self.route.extend([source, sink]);
+        } else {
             let (node, seeded) = best_seed(inst, sink)?;
-            self.route.insert(1, node);
+            self.route.extend([source, node, sink]);
             length = seeded;
         }
         for &v in &self.route {
             self.in_route[v] = true;
         }
+        Some(length)
+    }
+
+    /// Steps 2–4 of [`VopWorkspace::solve`] on `self.route` (of `length`, within budget):
+    /// returns the final length.
+    fn improve(&mut self, inst: &VopInstance, mut length: f64) -> f64 {
         loop {
             self.refresh_insertions(inst);
             while let Some(grown) = self.insert_best(inst, length) {
@@ -164,10 +195,56 @@ impl VopWorkspace {
             }
             match self.exchange_best(inst, length) {
                 Some(swapped) => length = swapped,
-                None => break,
+                None => return length,
             }
         }
-        Some(length)
+    }
+
+    /// Drop-and-refill on `self.route` (of `length`): see [`VopWorkspace::solve`]. Returns
+    /// the final length; the route is never worse than on entry.
+    ///
+    /// The nodes are tried round the route, going on from the same index after a kept
+    /// change, until every node on the route has failed once in a row. A drop whose refill
+    /// (with the node banned) gained no prize over the shortened route is undone at once:
+    /// letting the node back in could at best restore the route.
+    fn drop_and_refill(&mut self, inst: &VopInstance, mut length: f64) -> f64 {
+        let mut prize = inst.route_prize(&self.route);
+        let mut k = 1;
+        let mut failures = 0;
+        while failures + 2 < self.route.len() {
+            if k + 1 >= self.route.len() {
+                k = 1;
+            }
+            self.incumbent.clone_from(&self.route);
+            let dropped = self.route.remove(k);
+            self.in_route[dropped] = false;
+            let shortened = inst.route_length(&self.route);
+            let mut kept = false;
+            // In a non-metric matrix dropping a node may lengthen the route past the budget.
+            if inst.fits(shortened) {
+                self.banned[dropped] = true;
+                let mut refilled = self.improve(inst, shortened);
+                self.banned[dropped] = false;
+                if inst.route_prize(&self.route) > prize - inst.prizes()[dropped] {
+                    refilled = self.improve(inst, refilled);
+                    let refilled_prize = inst.route_prize(&self.route);
+                    if refilled_prize > prize
+                        || (refilled_prize == prize && refilled < length * (1.0 - TWO_OPT_RTOL))
+                    {
+                        (prize, length) = (refilled_prize, refilled);
+                        kept = true;
+                    }
+                }
+            }
+            if kept {
+                failures = 0;
+            } else {
+                self.load_incumbent();
+                failures += 1;
+                k += 1;
+            }
+        }
+        length
     }
 
     /// Recomputes `pos_of` and every unvisited prize node's cheapest insertion, after the
@@ -197,19 +274,23 @@ impl VopWorkspace {
             let mut best: Option<(f64, f64, usize)> = None;
             for &node in inst.prize_nodes() {
                 let added = self.ins_cost[node];
-                if self.in_route[node] || !added.is_finite() || length + added > limit {
+                if self.in_route[node]
+                    || self.banned[node]
+                    || !added.is_finite()
+                    || length + added > limit
+                {
                     continue;
                 }
-                let ratio = prizes[node] / added.max(MIN_ADDED);
+                let score = prizes[node] / added.max(MIN_ADDED);
                 // Higher ratio wins, then the smaller detour; nodes come in ascending order,
                 // so keeping the first on a full tie breaks it by index.
-                let wins = best.is_none_or(|(r, a, _)| match ratio.total_cmp(&r) {
+                let wins = best.is_none_or(|(s, a, _)| match score.total_cmp(&s) {
                     Ordering::Greater => true,
                     Ordering::Less => false,
                     Ordering::Equal => added < a,
                 });
                 if wins {
-                    best = Some((ratio, added, node));
+                    best = Some((score, added, node));
                 }
             }
             let (_, _, node) = best?;
@@ -231,7 +312,6 @@ impl VopWorkspace {
             return Some(exact);
         }
     }
-
     /// Follows the insertion of `c` between `a` and `b`: for each unvisited node, the new
     /// edges `a–c` and `c–b` may be cheaper than its cached best; a node whose cached edge
     /// was `a–b` is rescanned. Ties keep the earliest position, as a full rescan would.
@@ -333,7 +413,7 @@ impl VopWorkspace {
         // the shortened route).
         let mut best: Option<(f64, f64, usize, usize, usize)> = None;
         for &w in inst.prize_nodes() {
-            if self.in_route[w] {
+            if self.in_route[w] || self.banned[w] {
                 continue;
             }
             // The three cheapest old edges for `w`, as (added length, edge index), sorted
@@ -397,6 +477,25 @@ impl VopWorkspace {
         self.in_route[out] = false;
         self.in_route[w] = true;
         Some(exact)
+    }
+}
+
+/// Keeps `route` (of `length`) in `store` if it beats `best`, the route `store` holds.
+fn offer(
+    inst: &VopInstance,
+    route: &[usize],
+    length: f64,
+    best: &mut Option<(f64, f64)>,
+    store: &mut Vec<usize>,
+) {
+    let prize = inst.route_prize(route);
+    let better = best.is_none_or(|(best_prize, best_length)| {
+        compare_routes(prize, length, route, best_prize, best_length, store) == Ordering::Less
+    });
+    if better {
+        *best = Some((prize, length));
+        store.clear();
+        store.extend_from_slice(route);
     }
 }
 
@@ -487,6 +586,7 @@ pub(crate) fn two_opt_in_place(inst: &VopInstance, route: &mut [usize]) -> bool 
 #[cfg(test)]
 mod tests {
     use super::super::exact::solve_exact;
+    use super::super::random::scored_instances;
     use super::*;
     use proptest::prelude::*;
     use rand::{Rng, SeedableRng};
@@ -673,6 +773,42 @@ mod tests {
         );
         assert!(count > 400, "too few feasible instances: {count}");
         assert!(ratio >= 0.97, "mean prize {:.2} % < 97 %", 100.0 * ratio);
+    }
+
+    /// The heuristic's share of the optimal prize on each instance of the scored random
+    /// family ([`super::super::random`]), with the default options the simulation uses.
+    fn scored_family_shares() -> Vec<f64> {
+        let opts = SolveOptions::default();
+        let mut ws = VopWorkspace::new();
+        scored_instances()
+            .iter()
+            .map(|inst| {
+                let e = solve_exact(inst).unwrap().expect("the nearest sink is always in budget");
+                let h = ws.solve(inst, &opts).expect("the nearest sink is always in budget");
+                assert!(inst.is_valid_route(&h.route), "{:?}", h.route);
+                assert!(h.prize <= e.prize + 1e-9, "heuristic beat the optimum");
+                h.prize / e.prize
+            })
+            .collect()
+    }
+
+    /// The quality bar on the detour-shaped family (14 frontiers, 3 sinks): at least 99.5 %
+    /// of the optimal prize on the mean over the 40 scored instances and 95 % on the worst.
+    #[test]
+    fn heuristic_reaches_99_5_percent_of_optimal_on_the_scored_family() {
+        let shares = scored_family_shares();
+        let mean = shares.iter().sum::<f64>() / shares.len() as f64;
+        let worst = shares.iter().copied().fold(f64::INFINITY, f64::min);
+        let below = shares.iter().filter(|&&s| s < 0.99).count();
+        println!(
+            "VOP heuristic on the scored family: mean {:.2} % of optimal, worst {:.2} %, \
+             {below} of {} below 99 %",
+            100.0 * mean,
+            100.0 * worst,
+            shares.len()
+        );
+        assert!(mean >= 0.995, "mean share {:.2} % < 99.5 %", 100.0 * mean);
+        assert!(worst >= 0.95, "worst share {:.2} % < 95 %", 100.0 * worst);
     }
 
     fn arb_instance() -> impl Strategy<Value = VopInstance> {
