@@ -6,8 +6,9 @@
 //! answer ([`Solution`]) and the slack fallback ([`plan_detour`]). The phases live in
 //! sub-modules:
 //!
-//! - [`heuristic`]: insertion by best prize per added length plus 2-opt, tried per sink, with
-//!   a reusable [`VopWorkspace`]. This is what the simulation calls.
+//! - [`heuristic`]: insertion by best prize per added length, 2-opt and exchange, then
+//!   drop-and-refill, tried per sink, with a reusable [`VopWorkspace`]. This is what the
+//!   simulation calls.
 //! - [`exact`]: dynamic programming over subsets of prize nodes, for small instances (tests,
 //!   verification by users).
 //! - [`instance`]: the JSON instance format read by `mace vop solve`.
