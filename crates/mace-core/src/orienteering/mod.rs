@@ -6,11 +6,14 @@
 //! answer ([`Solution`]) and the slack fallback ([`plan_detour`]). The phases live in
 //! sub-modules:
 //!
-//! - [`heuristic`]: insertion by best prize per added length plus 2-opt, tried per sink, with
-//!   a reusable [`VopWorkspace`]. This is what the simulation calls.
+//! - [`heuristic`]: insertion by best prize per added length, 2-opt and exchange, then
+//!   drop-and-refill, tried per sink, with a reusable [`VopWorkspace`]. This is what the
+//!   simulation calls.
 //! - [`exact`]: dynamic programming over subsets of prize nodes, for small instances (tests,
 //!   verification by users).
 //! - [`instance`]: the JSON instance format read by `mace vop solve`.
+//! - [`random`]: a seeded family of random detour-shaped instances, scored by the quality
+//!   test and timed by the bench.
 //!
 //! It deliberately knows nothing about grids or robots: the caller builds the distance matrix
 //! (the simulation from Dijkstra passes on `G_move`) and maps node indices back to places.
@@ -29,6 +32,7 @@
 pub mod exact;
 pub mod heuristic;
 pub mod instance;
+pub mod random;
 
 pub use exact::{EXACT_MAX_PRIZE_NODES, solve_exact};
 pub use heuristic::{SolveOptions, VopWorkspace, solve};
