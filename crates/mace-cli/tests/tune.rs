@@ -6,80 +6,16 @@
 //! `tune_maze_small_grid_reproduces_the_documented_choice` runs the maze and is ignored in
 //! debug; run it with `cargo test --release -p mace-cli -- --ignored tune_maze`.
 
+mod common;
+use common::{SMALL_CONFIG, TempDir, mace, room_map, text};
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// A temp folder removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        static COUNTER: AtomicUsize = AtomicUsize::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!("mace-tune-{tag}-{}-{n}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).expect("create temp dir");
-        Self(dir)
-    }
-
-    fn file(&self, name: &str, contents: &str) -> PathBuf {
-        let path = self.0.join(name);
-        fs::write(&path, contents).expect("write temp file");
-        path
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).to_str().expect("UTF-8 temp path").to_string()
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
-
-fn mace(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mace")).args(args).output().expect("run mace")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-/// The room of `tests/cli.rs`: two walls with doors, 40 x 30 cells.
-fn room_map() -> String {
-    let (w, h) = (40, 30);
-    let mut text = String::new();
-    for y in 0..h {
-        for x in 0..w {
-            let wall = x == 0
-                || x == w - 1
-                || y == 0
-                || y == h - 1
-                || (x == 20 && !(13..=16).contains(&y))
-                || (y == 15 && x < 20 && !(8..=11).contains(&x))
-                || (y == 10 && x > 20 && !(30..=33).contains(&x));
-            text.push(if wall { '#' } else { '.' });
-        }
-        text.push('\n');
-    }
-    text
-}
-
-/// Short ranges and windows (the `SMALL_CONFIG` of `tests/cli.rs`).
-const SMALL_CONFIG: &str = "team_size: 3\nlidar_range_m: 8.0\ngain_range_m: 6.0\n\
-    comm:\n  model: line_of_sight\n  range_m: 10.0\nmax_steps: 3000\n\
-    windows:\n  interval_steps: 40\n  lookahead_steps: 15\n  slack_steps: 5\n  wait_steps: 5\n\
-    \x20 forced_wait_steps: 20\n  meeting_timeout_steps: 20\n  graph_spacing_m: 3.0\n\
-    exploration:\n  region_radius_m: 8.0\n  region_done_radius_m: 6.0\n  map_change_cells: 40\n";
+use std::path::Path;
+use std::process::Output;
 
 /// A temp dir with `room.txt` and `small.yaml`.
 fn fixture(tag: &str) -> TempDir {
     let dir = TempDir::new(tag);
-    dir.file("room.txt", &room_map());
+    dir.file("room.txt", room_map());
     dir.file("small.yaml", SMALL_CONFIG);
     dir
 }

@@ -567,10 +567,11 @@ fn ablation_section(md: &mut String, inp: &ReportInputs<'_>, ab: &Ablation) {
     let _ = writeln!(md, "\n## Ablation: variants of MACE\n");
     let _ = writeln!(
         md,
-        "`mace experiment --ablation` runs each MACE variant alone and their combination on the same maps and \
-         seeds as above (run directory `<out>/ablation`), each paired with the paper's three on the same seeds. \
-         The variants' mechanisms and parameters are in [`strategies.md`](strategies.md) and \
-         [`config.md`](config.md); they were chosen on seeds {}–{} only ([`tuning.md`](tuning.md)). \
+        "`mace experiment --ablation` runs each MACE variant alone, their combination and the value-weighed \
+         pursuit on the same maps and seeds as above (run directory `<out>/ablation`), each paired with the \
+         paper's three on the same seeds. The variants' mechanisms and parameters are in \
+         [`strategies.md`](strategies.md) and [`config.md`](config.md); they were chosen on seeds {}–{} only \
+         ([`tuning.md`](tuning.md)). \
          {} of the variants' {} trials finished.\n",
         TUNING_SEEDS.start,
         TUNING_SEEDS.end - 1,
