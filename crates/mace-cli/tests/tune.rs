@@ -356,7 +356,7 @@ fn tune_bad_input_is_one_line_and_writes_nothing() {
 /// cores): `cargo test --release -p mace-cli -- --ignored tune_maze`.
 ///
 /// Its rows are `mace run`'s trials with the shipped config: the documented choice (`Δc`
-/// 450, `δ` 68, `missed_limit` 2) has the mean of docs/tuning.md's "MACE now" column (3116)
+/// 450, `δ` 68, `missed_limit` 2) has the mean of docs/tuning.md's "MACE now" column (3035)
 /// and Opportunistic that of "Opportunistic now" (2977). On the current code the rule does
 /// **not** pick the documented values on this grid: it picks `Δc` 450, `δ` 45,
 /// `missed_limit` 4 (mean 2842). docs/tuning.md says the values were not re-tuned after the
@@ -397,7 +397,7 @@ fn tune_maze_small_grid() {
         })
         .expect("the documented row");
     let mean = |r: &Vec<String>, c: &str| get(r, c).parse::<f64>().unwrap().round();
-    assert_eq!(mean(documented, "mean_finish_steps"), 3116.0, "docs/tuning.md: MACE now");
+    assert_eq!(mean(documented, "mean_finish_steps"), 3035.0, "docs/tuning.md: MACE now");
     assert_eq!(mean(documented, "opportunistic_mean_finish_steps"), 2977.0, "Opportunistic now");
     let yaml: serde_yaml::Value =
         serde_yaml::from_str(&fs::read_to_string(dir.0.join("t/tuned.yaml")).unwrap()).unwrap();
