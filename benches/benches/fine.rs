@@ -2,8 +2,9 @@
 //! `../shared/maps/ros/depot.yaml` (604 x 307 cells of 0.05 m), with the ranges of the
 //! defaults scaled for it (`SimConfig::scaled_for`): the LiDAR sensor (200 m, the whole map)
 //! into an empty belief, the information-gain ray cast (the scaled 5.75 m = 115 cells) at 16
-//! frontier-like cells of a half-known belief (cell by cell, and from the belief's bit planes
-//! as the gain cache casts it), the robot's distance field over every believed-free cell,
+//! frontier-like cells of a half-known belief (cell by cell, from the belief's bit planes as
+//! the gain cache casts it on 1 m maps, and on blocks of `gain_cell_m` as it casts it on
+//! finer maps), the robot's distance field over every believed-free cell,
 //! frontier grouping on the half-known belief, and, for comparison, the same map resampled
 //! to 0.1 m (`mace_core::resample::coarsen`, what `--cell-size 0.1` runs).
 //!
@@ -14,6 +15,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mace_core::belief_bits::BeliefBits;
+use mace_core::coarse_gain::CoarseBelief;
 use mace_core::distance_field::DistanceField;
 use mace_core::formats::ros;
 use mace_core::frontier::{FrontierParams, FrontierScratch, FrontierTracker, extract_frontiers};
@@ -133,6 +135,21 @@ fn bench_map(c: &mut Criterion, label: &str, truth: &TruthGrid, cfg: &SimConfig)
             gain_points
                 .iter()
                 .map(|&p| half_bits.information_gain(black_box(p), gain, &mut fov))
+                .sum::<u32>()
+        })
+    });
+    // On blocks of `gain_cell_m` (0.2 m on depot at 0.05 m, 4 x 4 cells), as the gain cache
+    // casts it on maps finer than 1 m; exact (the bits again) when the config casts on cells.
+    let factor = ((cfg.gain_cell_m / res).round() as u32).max(1);
+    let mut half_blocks = CoarseBelief::unknown(&geom, factor);
+    for (i, &state) in half_known.cells().iter().enumerate() {
+        half_blocks.learn(i, state);
+    }
+    group.bench_function("information_gain_blocks_half_known_x16", |b| {
+        b.iter(|| {
+            gain_points
+                .iter()
+                .map(|&p| half_blocks.information_gain(black_box(p), gain, &mut fov))
                 .sum::<u32>()
         })
     });

@@ -1371,3 +1371,40 @@ fn cell_size_resamples_and_warns_when_a_passage_closes() {
     ]);
     assert_bad_input(&finer, &["cell size 0.5 m is finer than the map's own 1 m"]);
 }
+
+/// A 0.05 m ROS room without a config: the defaults plan within a radius and cast gains on
+/// blocks of cells, and run.yaml says so; `--exact` turns both off, after `--set`. Both
+/// runs finish the room.
+#[test]
+fn exact_turns_off_the_fine_map_approximations() {
+    let dir = TempDir::new("exact");
+    // 80 x 40 cells of 0.05 m (4 m x 2 m): free inside a one-cell wall.
+    let (w, h) = (80, 40);
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    for y in 0..h {
+        for x in 0..w {
+            let wall = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+            pgm.push(if wall { 0 } else { 254 });
+        }
+    }
+    dir.file("room.pgm", pgm);
+    let yaml = dir.file("room.yaml", ROS_YAML.replace("IMAGE", "room.pgm"));
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.0.join(name);
+        let mut args = vec!["run", "--map", path_str(&yaml), "--seeds", "1"];
+        args.extend(["--strategy", "opportunistic", "--log", "none", "--out", path_str(&out)]);
+        args.extend(extra);
+        let output = mace(&args);
+        assert_eq!(output.status.code(), Some(0), "{}", text(&output.stderr));
+        let summary = fs::read_to_string(out.join("summary.csv")).unwrap();
+        assert!(summary.lines().nth(1).unwrap().contains(",true,"), "{summary}");
+        fs::read_to_string(out.join("run.yaml")).unwrap()
+    };
+    // Gain range 60 cells (3 m, the reference's cell count) / 30 blocks: blocks of 2 cells.
+    let defaults = run("defaults", &[]);
+    assert!(defaults.contains("gain_cell_m: 0.1\n"), "{defaults}");
+    assert!(defaults.contains("plan_radius_m: 6.0\n"), "{defaults}");
+    let exact = run("exact", &["--set", "gain_cell_m=0.3", "--exact"]);
+    assert!(exact.contains("gain_cell_m: 0.0\n"), "{exact}");
+    assert!(exact.contains("plan_radius_m: 0.0\n"), "{exact}");
+}

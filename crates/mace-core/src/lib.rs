@@ -6,6 +6,7 @@
 pub mod analysis;
 pub mod auction;
 pub mod belief_bits;
+pub mod coarse_gain;
 pub mod comm;
 pub mod connectivity;
 pub mod corridor;

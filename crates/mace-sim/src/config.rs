@@ -27,6 +27,13 @@ pub struct SimConfig {
     /// against each other, so a shorter range than the LiDAR keeps planning cheap. Set it to
     /// `lidar_range_m` for the literal definition.
     pub gain_range_m: f64,
+    /// Information gains are ray-cast on blocks of cells this wide instead of the map's own
+    /// cells (`mace_core::coarse_gain`): an approximation for fine maps, whose gain disc
+    /// holds tens of thousands of cells. A block blocks sight when any of its cells is known
+    /// occupied; the gain counts the unknown cells of the visible blocks. Metres, rounded to
+    /// a whole number of cells (1 to 255); 0 (or anything up to one cell) means the map's
+    /// cells (exact). Default 0; `scaled_for` sets it on maps finer than 1 m.
+    pub gain_cell_m: f64,
     /// Communication model (`model: line_of_sight | disk | attenuation` plus its fields).
     /// Default line of sight with a 200 m range.
     pub comm: CommModel,
@@ -220,6 +227,7 @@ impl Default for SimConfig {
             team_size: 3,
             lidar_range_m: 200.0,
             gain_range_m: 60.0,
+            gain_cell_m: 0.0,
             comm: CommModel::LineOfSight { range_m: 200.0 },
             multi_hop: true,
             speed_m_per_step: 1.0,
@@ -310,6 +318,12 @@ impl ConfigError {
 
 /// The size of the map the defaults are tuned for (the 250 m x 250 m maze), metres.
 pub const REFERENCE_EXTENT_M: [f64; 2] = [250.0, 250.0];
+
+/// On a map finer than 1 m, gains are cast on blocks of cells such that their range spans
+/// about this many blocks (`gain_cell_m`, set by [`SimConfig::scaled_for`]): half the
+/// reference's 60 cells of 1 m, so that a block stays well under a robot's gain range and
+/// the disc holds about 2 800 blocks instead of tens of thousands of cells.
+pub const GAIN_RANGE_BLOCKS: f64 = 30.0;
 
 /// `Δc` on the reference map before the fit, steps: the base the tuning grids multiply
 /// (`docs/tuning.md`: stage 1 tries 1, 2 and 3 times `k` × this on a map of scale `k`).
@@ -412,8 +426,14 @@ impl SimConfig {
         c.windows.graph_spacing_m = cells(c.windows.graph_spacing_m);
         // Finer than 1 m, a robot moving 1 m per step reaches its target nearly every step:
         // decisions search the distance field only as far as `d_f`.
+        // and gains are cast on blocks of cells, so that their range spans about
+        // `GAIN_RANGE_BLOCKS` blocks (a few thousand in the disc, not tens of thousands).
         if r < 1.0 {
             c.exploration.plan_radius_m = c.exploration.region_done_radius_m;
+            let factor = (c.gain_range_m / r / GAIN_RANGE_BLOCKS).round();
+            if factor > 1.0 {
+                c.gain_cell_m = factor.min(f64::from(mace_core::coarse_gain::MAX_FACTOR)) * r;
+            }
         }
         let min_len_m = cells(c.frontier.min_cells as f64);
         c.frontier.min_cells = ((min_len_m / r).round() as usize).max(c.frontier.min_cells);
@@ -442,6 +462,7 @@ impl SimConfig {
         }
         pos("lidar_range_m", self.lidar_range_m)?;
         pos("gain_range_m", self.gain_range_m)?;
+        nonneg("gain_cell_m", self.gain_cell_m)?;
         self.comm.validate().map_err(|p| {
             // The model names the field first (`range_m must be positive, got -5`).
             match p.split_once(' ') {
@@ -614,6 +635,9 @@ mod tests {
         assert_eq!(depot.windows.interval_steps, 73);
         assert!((depot.exploration.plan_radius_m - 6.0).abs() < 1e-9);
         assert_eq!(room.exploration.plan_radius_m, 0.0);
+        // Gains on blocks: 115 cells of range / 30 blocks, rounded: 4 cells, 0.2 m.
+        assert!((depot.gain_cell_m - 0.2).abs() < 1e-9, "{}", depot.gain_cell_m);
+        assert_eq!(room.gain_cell_m, 0.0);
         assert!(depot.validate().is_ok());
 
         // A 0.1 m office of 540 x 587 cells.
@@ -622,6 +646,8 @@ mod tests {
         assert!((office.gain_range_m - (600.0 * k).round() / 10.0).abs() < 1e-9);
         assert_eq!(office.frontier.min_cells, (4.0 * k / 0.1).round() as usize);
         assert_eq!(office.exploration.map_change_cells, (400.0 * k * k / 0.01).round() as usize);
+        let blocks = (office.gain_range_m / 0.1 / GAIN_RANGE_BLOCKS).round();
+        assert!((office.gain_cell_m - blocks * 0.1).abs() < 1e-9, "{}", office.gain_cell_m);
         assert!(office.validate().is_ok());
 
         // Very fine: never fewer cells than the reference.

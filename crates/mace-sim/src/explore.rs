@@ -58,6 +58,34 @@ pub(crate) fn compute_gains(robot: &mut Robot, ws: &mut Workspace) {
     }
 }
 
+/// [`compute_gains`] for the frontiers the robot's field reaches within `cut` (those whose
+/// utility is finite); the others get NaN, which no utility reads, until
+/// [`fill_unreached_gains`] computes them for a region update. With a planning radius most
+/// frontiers of a fine map lie beyond it, and their ray casts were most of a decision.
+fn compute_reached_gains(robot: &mut Robot, ws: &mut Workspace, cut: Option<f64>) {
+    let stamp = robot.journal.len() as u32;
+    ws.gains.clear();
+    for f in &ws.frontiers {
+        let g = if within(&ws.robot_field, cut, f.rep).is_finite() {
+            robot.gains.gain(&robot.belief, f.rep, stamp, &mut ws.fov)
+        } else {
+            f64::NAN
+        };
+        ws.gains.push(g);
+    }
+}
+
+/// The gains [`compute_reached_gains`] left out: every frontier's gain, for the region
+/// merge, which scores regions by all of them.
+fn fill_unreached_gains(robot: &mut Robot, ws: &mut Workspace) {
+    let stamp = robot.journal.len() as u32;
+    for (f, g) in ws.frontiers.iter().zip(ws.gains.iter_mut()) {
+        if g.is_nan() {
+            *g = robot.gains.gain(&robot.belief, f.rep, stamp, &mut ws.fov);
+        }
+    }
+}
+
 /// The robot's distance field over its believed-free cells, from its position, into
 /// `ws.robot_field`. Planning paths ask for it several times in one step, and the region
 /// auction computes it ahead for every subteam member: a field computed for the same robot,
@@ -156,7 +184,7 @@ fn prepare_terms(
         cut = None;
     }
     drop_far_small_groups(p, ws, cut);
-    compute_gains(robot, ws);
+    compute_reached_gains(robot, ws, cut);
     if plan {
         robot.last_frontiers.clone_from(&ws.frontiers);
     }
@@ -171,6 +199,7 @@ fn prepare_terms(
             !ws.frontiers.iter().any(|f| (f.rep.dist2_cells(q) as f64) <= r2)
         });
     let region = if region_done {
+        fill_unreached_gains(robot, ws);
         merge_frontier_regions(
             &ws.frontiers,
             &ws.gains,

@@ -12,6 +12,9 @@ pub(crate) struct Params<'a> {
     pub res_m: f64,
     pub lidar_cells: f64,
     pub gain_cells: f64,
+    /// `gain_cell_m` in cells of the map: the side of the blocks gains are cast on (1: the
+    /// map's cells, exact).
+    pub gain_factor: u32,
     /// Distance a robot may move per step, cells.
     pub speed_cells: f64,
     pub frontier: FrontierParams,
@@ -31,6 +34,10 @@ impl<'a> Params<'a> {
             res_m: res,
             lidar_cells: cfg.lidar_range_m / res,
             gain_cells: cfg.gain_range_m / res,
+            gain_factor: (cfg.gain_cell_m / res)
+                .round()
+                .clamp(1.0, f64::from(mace_core::coarse_gain::MAX_FACTOR))
+                as u32,
             speed_cells: cfg.speed_m_per_step / res,
             frontier: FrontierParams {
                 min_cells: cfg.frontier.min_cells.max(1),

@@ -195,7 +195,8 @@ pub struct Robot {
 }
 
 impl Robot {
-    /// A robot at `pos` knowing nothing, in a team of `team_size`, with `interval` as `Δc`.
+    /// A robot at `pos` knowing nothing, in a team of `team_size`, with `interval` as `Δc`,
+    /// casting gains of range `gain_range_cells` on blocks of `gain_factor` cells.
     pub fn new(
         id: usize,
         team_size: usize,
@@ -203,6 +204,7 @@ impl Robot {
         geom: &GridGeometry,
         interval: u64,
         gain_range_cells: f64,
+        gain_factor: u32,
     ) -> Self {
         Self {
             id,
@@ -237,7 +239,7 @@ impl Robot {
             meeting: None,
             blacklist: Vec::new(),
             done: false,
-            gains: GainCache::new(geom, gain_range_cells),
+            gains: GainCache::new(geom, gain_range_cells, gain_factor),
             region_field: None,
             last_frontiers: Vec::new(),
             last_regions: Vec::new(),

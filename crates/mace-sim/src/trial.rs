@@ -122,7 +122,17 @@ impl<'a> Trial<'a> {
         let p = Params::new(cfg, &geom);
         let n = cfg.team_size;
         let robots = (0..n)
-            .map(|i| Robot::new(i, n, start, &geom, cfg.windows.interval_steps, p.gain_cells))
+            .map(|i| {
+                Robot::new(
+                    i,
+                    n,
+                    start,
+                    &geom,
+                    cfg.windows.interval_steps,
+                    p.gain_cells,
+                    p.gain_factor,
+                )
+            })
             .collect();
         let mut trial = Trial {
             truth,

@@ -106,7 +106,7 @@ mod tests {
     /// talked to robot 1, whose plan sends it to (10, 0): 11 of them lie within 5 cells.
     fn robot() -> (Robot, GridGeometry) {
         let geom = GridGeometry::new(100, 10, 1.0, [0.0, 0.0]).unwrap();
-        let mut r = Robot::new(0, 2, Cell::new(0, 0), &geom, 100, 10.0);
+        let mut r = Robot::new(0, 2, Cell::new(0, 0), &geom, 100, 10.0, 1);
         r.journal.extend((0..50).map(|x| geom.idx(Cell::new(x, 0)) as u32));
         r.plans.set(1, Plan { stamp: 0, region: Some(Cell::new(10, 0)), frontier: None });
         (r, geom)

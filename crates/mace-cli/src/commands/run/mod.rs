@@ -76,6 +76,12 @@ pub struct Args {
     /// a map's own resolution [default: the map's own].
     #[arg(long, value_name = "METRES")]
     pub cell_size: Option<f64>,
+    /// Plan exactly at any resolution: no planning radius and gains on the map's own cells
+    /// (the fields `exploration.plan_radius_m` and `gain_cell_m` set to 0 after --config and
+    /// --set). Maps finer than 1 m use both approximations by default; on 1 m maps it changes
+    /// nothing unless a config set them.
+    #[arg(long)]
+    pub exact: bool,
     /// Output directory [default: runs/<map>[+<map>…]-<YYYYmmdd-HHMMSS> (UTC)].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -102,6 +108,10 @@ impl Args {
         let mut sets = self.set.clone();
         if let Some(c) = self.cell_size {
             sets.push(format!("cell_size_m={c}"));
+        }
+        if self.exact {
+            sets.push("exploration.plan_radius_m=0".to_owned());
+            sets.push("gain_cell_m=0".to_owned());
         }
         configload::Overrides { file: self.config.clone(), sets }
     }
