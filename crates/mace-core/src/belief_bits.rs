@@ -127,7 +127,7 @@ fn line<'a>(bits: &'a BeliefBits, oct: &Octant, d: i64) -> (&'a [[u64; 2]], i64)
 
 /// Positions `a..=b` on a line of octant columns `lo..=hi`, `base` being column 0's.
 #[inline]
-fn span(oct: &Octant, base: i64, lo: i64, hi: i64) -> (usize, usize) {
+pub(crate) fn span(oct: &Octant, base: i64, lo: i64, hi: i64) -> (usize, usize) {
     if oct.minor > 0 {
         ((base + lo) as usize, (base + hi) as usize)
     } else {
@@ -137,7 +137,7 @@ fn span(oct: &Octant, base: i64, lo: i64, hi: i64) -> (usize, usize) {
 
 /// The bits of word `k` of a line at positions `a..=b`.
 #[inline]
-fn stretch_mask(k: usize, a: usize, b: usize) -> u64 {
+pub(crate) fn stretch_mask(k: usize, a: usize, b: usize) -> u64 {
     let lo = if k == a / 64 { !0u64 << (a % 64) } else { !0 };
     let hi = if k == b / 64 { !0u64 >> (63 - b % 64) } else { !0 };
     lo & hi

@@ -11,17 +11,26 @@
 //! stops a ray itself seen). With `factor` 1 the blocks are the cells and the gain is the
 //! exact one.
 //!
-//! [`CoarseBelief`] keeps the blocks in step with the belief one learned cell at a time;
+//! [`CoarseBelief`] keeps the blocks in step with the belief one learned cell at a time, as
+//! counts and as bit planes along the rows and the columns of blocks (like
+//! [`crate::belief_bits`]): blocks wholly unknown, blocks partly unknown, and occupied
+//! blocks. The cast is [`crate::visibility`]'s scan reading a stretch of an octant row at a
+//! time: wholly unknown blocks counted by popcounts (each `factor²` cells), the partly unknown
+//! ones by their counts, the blocking ones found by bit scans.
 //! [`coarse_information_gain`] computes the same number from the belief directly, the
 //! reference the property test and debug builds check against.
 //!
 //! # Complexity
-//! [`CoarseBelief::learn`] is `O(1)`. A gain costs `O(V + B + range / factor)` for the `V`
-//! visible blocks: about `factor²` times fewer than the cells of the exact cast. Memory:
-//! three bytes per block.
+//! [`CoarseBelief::learn`] is `O(1)`. A gain costs `O(S · (1 + len / 64) + P + B + range /
+//! factor)` for the `S` stretches the scan examines, the `P` partly unknown blocks it sees
+//! and the `B` blocking ones bordering the visible set, on a grid `factor²` times smaller
+//! than the map. Memory: three bytes and six bits per block.
 
+use crate::belief_bits::{span, stretch_mask};
 use crate::grid::{Belief, BeliefGrid, Cell, GridGeometry};
-use crate::visibility::{FovScratch, for_each_visible_idx};
+use crate::visibility::{
+    FovScratch, Octant, RowReader, Runs, for_each_visible_idx, push_run, scan_with,
+};
 
 /// Per block of a belief: how many of its cells are unknown, and whether one is occupied.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,7 +40,22 @@ pub struct CoarseBelief {
     geom: GridGeometry,
     unknown: Vec<u16>,
     occupied: Vec<bool>,
+    /// Words per row of blocks (`⌈width / 64⌉`) and per column (`⌈height / 64⌉`).
+    row_words: usize,
+    col_words: usize,
+    /// Row `y`, bit `x`: `[wholly unknown, partly unknown, occupied]` words, row after row.
+    rows: Vec<[u64; 3]>,
+    /// Column `x`, bit `y`: the same planes, column after column.
+    cols: Vec<[u64; 3]>,
 }
+
+/// Plane of the blocks whose `factor²` cells are all unknown (never an edge block, which
+/// has fewer cells).
+const FULL: usize = 0;
+/// Plane of the blocks with some unknown cells, not [`FULL`].
+const PART: usize = 1;
+/// Plane of the blocks with a known-occupied cell.
+const OCCUPIED: usize = 2;
 
 /// The largest block side: a block's unknown count must fit in a `u16`.
 pub const MAX_FACTOR: u32 = 255;
@@ -64,7 +88,45 @@ impl CoarseBelief {
                 unknown.push((side(w, bx) * side(h, by)) as u16);
             }
         }
-        Self { fine_width: w, factor, geom, occupied: vec![false; unknown.len()], unknown }
+        let (bw, bh) = (geom.width() as usize, geom.height() as usize);
+        let (row_words, col_words) = (bw.div_ceil(64), bh.div_ceil(64));
+        let mut c = Self {
+            fine_width: w,
+            factor,
+            geom,
+            occupied: vec![false; unknown.len()],
+            unknown,
+            row_words,
+            col_words,
+            rows: vec![[0; 3]; bh * row_words],
+            cols: vec![[0; 3]; bw * col_words],
+        };
+        for b in 0..c.unknown.len() {
+            c.refresh(b);
+        }
+        c
+    }
+
+    /// Sets block `b`'s bits from its count and flag.
+    #[inline]
+    fn refresh(&mut self, b: usize) {
+        let w = self.geom.width() as usize;
+        let (x, y) = (b % w, b / w);
+        let all = (self.factor * self.factor) as u16;
+        let u = self.unknown[b];
+        let flags = [u == all, u > 0 && u != all, self.occupied[b]];
+        let row = &mut self.rows[y * self.row_words + x / 64];
+        let col = &mut self.cols[x * self.col_words + y / 64];
+        let (rb, cb) = (1u64 << (x % 64), 1u64 << (y % 64));
+        for (k, &on) in flags.iter().enumerate() {
+            if on {
+                row[k] |= rb;
+                col[k] |= cb;
+            } else {
+                row[k] &= !rb;
+                col[k] &= !cb;
+            }
+        }
     }
 
     /// The block side, in cells.
@@ -104,6 +166,7 @@ impl CoarseBelief {
         if state == Belief::Occupied {
             self.occupied[b] = true;
         }
+        self.refresh(b);
     }
 
     /// The coarse information gain at `pos` (a cell of the fine grid) with range
@@ -112,16 +175,108 @@ impl CoarseBelief {
     /// # Complexity
     /// `O(V + B + range / factor)` for the `V` blocks visible.
     pub fn information_gain(&self, pos: Cell, range_cells: f64, scratch: &mut FovScratch) -> u32 {
-        let mut gain = 0u32;
-        for_each_visible_idx(
-            self.block_of(pos),
-            range_cells / f64::from(self.factor),
-            &self.geom,
-            |b| self.occupied[b],
-            scratch,
-            |b| gain += u32::from(self.unknown[b]),
-        );
-        gain
+        let mut reader = BlockReader { blocks: self, gain: 0 };
+        let range = range_cells / f64::from(self.factor);
+        scan_with(self.block_of(pos), range, &self.geom, &mut reader, scratch);
+        reader.gain
+    }
+}
+
+/// Counts the unknown cells of the blocks a scan sees, blocked by the occupied blocks.
+struct BlockReader<'a> {
+    blocks: &'a CoarseBelief,
+    gain: u32,
+}
+
+impl CoarseBelief {
+    /// The words of one line of blocks (a row or a column), the position of octant column 0
+    /// on it, and the flat index of the block at position 0 with the index step along the
+    /// line.
+    #[inline]
+    fn line(&self, oct: &Octant, d: i64) -> (&[[u64; 3]], i64, usize, usize) {
+        let c = self;
+        let w = c.geom.width() as usize;
+        let (ox, oy) = (i64::from(oct.origin.x), i64::from(oct.origin.y));
+        let (plane, words, line, base, first, step) = if oct.swap {
+            let y = (oy + i64::from(oct.major) * d) as usize;
+            (&c.rows, c.row_words, y, ox, y * w, 1)
+        } else {
+            let x = (ox + i64::from(oct.major) * d) as usize;
+            (&c.cols, c.col_words, x, oy, x, w)
+        };
+        let start = line * words;
+        (&plane[start..start + words], base, first, step)
+    }
+}
+
+/// The occupied blocks in word `k` of a line at positions `a..=b`.
+#[inline]
+fn occupied_bits(words: &[[u64; 3]], k: usize, a: usize, b: usize) -> u64 {
+    words[k][OCCUPIED] & stretch_mask(k, a, b)
+}
+
+impl RowReader for BlockReader<'_> {
+    #[inline]
+    fn origin(&mut self, idx: usize, _cell: Cell) {
+        self.gain += u32::from(self.blocks.unknown[idx]);
+    }
+
+    #[inline]
+    fn blocks(&self, oct: &Octant, d: i64, c: i64) -> bool {
+        self.blocks.occupied[oct.idx(d, c)]
+    }
+
+    #[inline]
+    fn row(&mut self, oct: &Octant, d: i64, e: (i64, i64), v: (i64, i64), runs: &mut Runs) {
+        let blocks = self.blocks;
+        let (words, base, first, step) = blocks.line(oct, d);
+        if v.0 <= v.1 {
+            let (a, b) = span(oct, base, v.0, v.1);
+            let all = blocks.factor * blocks.factor;
+            for (k, word) in words.iter().enumerate().take(b / 64 + 1).skip(a / 64) {
+                let mask = stretch_mask(k, a, b);
+                // Wholly unknown words need no popcount (the baseline x86-64 target has no
+                // instruction for it): open unexplored space is the common case.
+                let full = word[FULL] & mask;
+                let n_full = if full == 0 {
+                    0
+                } else if full == mask {
+                    (b.min(k * 64 + 63) + 1 - a.max(k * 64)) as u32
+                } else {
+                    full.count_ones()
+                };
+                self.gain += n_full * all;
+                let mut part = word[PART] & mask;
+                while part != 0 {
+                    let p = k * 64 + part.trailing_zeros() as usize;
+                    self.gain += u32::from(blocks.unknown[first + p * step]);
+                    part &= part - 1;
+                }
+            }
+        }
+        // Blocking columns in ascending order: ascending positions when the octant's
+        // columns run forward along the line, descending ones when they run backward.
+        let (a, b) = span(oct, base, e.0, e.1);
+        if oct.minor > 0 {
+            for k in a / 64..=b / 64 {
+                let mut m = occupied_bits(words, k, a, b);
+                while m != 0 {
+                    let p = (k * 64 + m.trailing_zeros() as usize) as i64;
+                    push_run(runs, p - base, p - base);
+                    m &= m - 1;
+                }
+            }
+        } else {
+            for k in (a / 64..=b / 64).rev() {
+                let mut m = occupied_bits(words, k, a, b);
+                while m != 0 {
+                    let top = 63 - m.leading_zeros() as usize;
+                    let p = (k * 64 + top) as i64;
+                    push_run(runs, base - p, base - p);
+                    m &= !(1u64 << top);
+                }
+            }
+        }
     }
 }
 
@@ -170,6 +325,9 @@ mod tests {
         let c = CoarseBelief::unknown(&fine, 4);
         assert_eq!((c.geometry().width(), c.geometry().height()), (3, 2));
         assert_eq!(c.unknown, [16, 16, 8, 12, 12, 6]);
+        // Only the two interior-size blocks are wholly unknown; the edge ones are partly so.
+        assert_eq!(c.rows[0], [0b011, 0b100, 0]);
+        assert_eq!(c.rows[1], [0, 0b111, 0]);
         assert_eq!(c.unknown.iter().map(|&u| u32::from(u)).sum::<u32>(), 70);
         assert!((c.geometry().resolution_m() - 0.2).abs() < 1e-12);
     }
@@ -196,7 +354,12 @@ mod tests {
         assert_eq!(coarse_information_gain(&belief, 2, Cell::new(1, 1), 100.0, &mut fov), 13);
     }
 
-    fn random_belief(w: u32, h: u32, seed: u64) -> (BeliefGrid, Vec<(usize, Belief)>) {
+    fn random_belief(
+        w: u32,
+        h: u32,
+        seed: u64,
+        density: u64,
+    ) -> (BeliefGrid, Vec<(usize, Belief)>) {
         let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
         let mut s = seed | 1;
         let mut next = || {
@@ -210,7 +373,7 @@ mod tests {
         for i in 0..geom.len() {
             let r = next() % 100;
             if r < 60 {
-                let state = if r < 12 { Belief::Occupied } else { Belief::Free };
+                let state = if r < density { Belief::Occupied } else { Belief::Free };
                 belief.set(i, state);
                 order.push((i, state));
             }
@@ -227,18 +390,43 @@ mod tests {
             seed in any::<u64>(), w in 1u32..40, h in 1u32..40, factor in 1u32..6,
             x in 0i32..40, y in 0i32..40, range in 0.0f64..30.0,
         ) {
-            let (belief, order) = random_belief(w, h, seed);
-            let pos = Cell::new(x % w as i32, y % h as i32);
-            let mut c = CoarseBelief::unknown(belief.geometry(), factor);
-            for &(i, s) in &order {
-                c.learn(i, s);
-            }
-            let mut fov = FovScratch::new();
-            let want = coarse_information_gain(&belief, factor, pos, range, &mut fov);
-            prop_assert_eq!(c.information_gain(pos, range, &mut fov), want);
-            if factor == 1 {
-                prop_assert_eq!(want, information_gain(&belief, pos, range, &mut fov));
-            }
+            check_against_reference(seed, (w, h), factor, (x, y), range, 12)?;
         }
+
+        /// The same on grids of blocks wider and taller than one 64-bit word.
+        #[test]
+        fn stretches_across_words_count_alike(
+            seed in any::<u64>(), w in 60u32..300, h in 60u32..200, factor in 1u32..4,
+            x in 0i32..300, y in 0i32..200, range in 0.0f64..90.0, density in 0u64..4,
+        ) {
+            check_against_reference(seed, (w, h), factor, (x, y), range, density)?;
+        }
+    }
+
+    /// A random belief of `size` cells (60 % known, `density` % of all cells occupied),
+    /// learned cell by cell into blocks of `factor`: the kept blocks' gain at `pos` (taken
+    /// modulo the size) against the reference, and against the exact gain for one-cell blocks.
+    fn check_against_reference(
+        seed: u64,
+        size: (u32, u32),
+        factor: u32,
+        pos: (i32, i32),
+        range: f64,
+        density: u64,
+    ) -> Result<(), TestCaseError> {
+        let (w, h) = size;
+        let (belief, order) = random_belief(w, h, seed, density);
+        let pos = Cell::new(pos.0 % w as i32, pos.1 % h as i32);
+        let mut c = CoarseBelief::unknown(belief.geometry(), factor);
+        for &(i, s) in &order {
+            c.learn(i, s);
+        }
+        let mut fov = FovScratch::new();
+        let want = coarse_information_gain(&belief, factor, pos, range, &mut fov);
+        prop_assert_eq!(c.information_gain(pos, range, &mut fov), want);
+        if factor == 1 {
+            prop_assert_eq!(want, information_gain(&belief, pos, range, &mut fov));
+        }
+        Ok(())
     }
 }
