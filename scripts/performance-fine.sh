@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Measures the fine-map targets of docs/performance.md (issue 13) for two builds in one run:
+# Measures the fine-map targets of docs/performance.md for two builds in one run:
 # the code before the issue (BASE_REV, default 3cfbeb5, built from a git worktree in a temp
 # directory with its own target directory, kept in target/perf-base for the next run) and
 # the working tree. Prints one line per target: the figure of each build, the ratio to the
 # same-run baseline and the before/after ratio. Release builds; --threads 1 except the sweep
-# (2 threads, as the target says). Needs ../shared/maps/ros (depot, tb3_sandbox).
+# (2 threads, as the target says). Needs ../shared/maps/ros (depot, tb3_sandbox); part 1 also
+# runs an office-sized map at 0.1 m it generates (urban, 540 x 587 cells).
 #
 # Usage: bash scripts/performance-fine.sh [OUT_DIR]      (default runs/performance-fine)
 # Environment: BASE_REV (default 3cfbeb5); SEEDS (seeds per fine-map run, default 3);
@@ -66,20 +67,28 @@ sed -e 's/^lidar_range_m: .*/lidar_range_m: 100.0/' -e 's/^speed_m_per_step: .*/
 
 if [[ $skip != *" fine "* ]]; then
 echo "== 1. fine maps (native resolution, defaults scaled for them) and long sensors against maze; opportunistic, $seeds seeds, 1 thread"
+# An office-sized SLAM-like map at 0.1 m, 540 x 587 cells (317 000, like a floor of an
+# office building): the shipped urban generator at that many cells, rendered to a PNG one
+# pixel per cell, declared at 0.1 m per cell in a ROS map_server YAML.
+"$out/mace-head" map generate --generator urban --width-m 540 --height-m 587 --out "$out/office.map" >/dev/null
+"$out/mace-head" map show --map "$out/office.map" --png "$out/office.png" >/dev/null
+printf 'image: office.png\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n' \
+  >"$out/office.yaml"
 # The two builds alternate run by run, so that the machine's drift hits both alike.
 declare -A per
-for name in maze depot tb3 maze-long; do
+for name in maze depot tb3 office maze-long; do
   for side in base head; do
     case $name in
       maze) run "$side" maze --map maze "${fine_args[@]}" ;;
       depot) run "$side" depot --map "$ros/depot.yaml" "${fine_args[@]}" ;;
       tb3) run "$side" tb3 --map "$ros/tb3_sandbox.yaml" "${fine_args[@]}" ;;
+      office) run "$side" office --map "$out/office.yaml" "${fine_args[@]}" ;;
       maze-long) run "$side" maze-long --map maze --config "$out/maze-long.yaml" "${fine_args[@]}" ;;
     esac
     per[$side-$name]=$(per_rs "$out/$side-$name")
   done
 done
-for name in depot tb3 maze-long; do
+for name in depot tb3 office maze-long; do
   for side in base head; do
     echo "$name ($side): $(ms "${per[$side-$name]}") ms per robot-step ($(steps_of "$out/$side-$name") steps), maze $(ms "${per[$side-maze]}") ms: $(ratio "${per[$side-$name]}" "${per[$side-maze]}")x maze"
   done

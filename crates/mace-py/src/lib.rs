@@ -136,7 +136,7 @@ fn shipped_maps(py: Python<'_>) -> PyResult<Vec<Bound<'_, pyo3::types::PyDict>>>
 /// the finish tables `mace run` prints. Python objects given as strategies must be
 /// registered first (`register_strategy`).
 #[pyfunction]
-#[pyo3(signature = (maps, strategies, seeds, seed_base, out, config=None, sets=Vec::new(), threads=None, log="none", cell_size=None))]
+#[pyo3(signature = (maps, strategies, seeds, seed_base, out, config=None, sets=Vec::new(), threads=None, log="none", cell_size=None, exact=false))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -150,6 +150,7 @@ fn run(
     threads: Option<usize>,
     log: &str,
     cell_size: Option<f64>,
+    exact: bool,
 ) -> PyResult<String> {
     use clap::ValueEnum as _;
     let log = LogDetail::from_str(log, true)
@@ -161,6 +162,7 @@ fn run(
         config,
         set: sets,
         cell_size,
+        exact,
         out: Some(out),
         threads,
         seed_base: Some(seed_base),
@@ -202,6 +204,9 @@ fn equivalent_command(args: &cli_run::Args) -> String {
     }
     if let Some(c) = args.cell_size {
         words.push(format!("--cell-size {c}"));
+    }
+    if args.exact {
+        words.push("--exact".to_string());
     }
     if let Some(l) = args.log {
         words.push(format!("--log {}", format!("{l:?}").to_lowercase()));

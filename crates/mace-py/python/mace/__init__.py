@@ -162,6 +162,7 @@ def run(
     out: str | os.PathLike[str] | None = None,
     log: str = "none",
     cell_size: float | None = None,
+    exact: bool = False,
     quiet: bool = True,
 ) -> pd.DataFrame:
     """Runs the trials ``mace run`` runs for the same arguments and returns its
@@ -174,8 +175,9 @@ def run(
     strings or a dict, laid over that (``--set``). ``threads``: worker threads (all cores by
     default; results do not depend on it). ``out``: keep the whole run directory there
     (CSVs, plots, ``run.yaml``; MCAP logs with ``log="summary"`` or ``"full"``); by default
-    it is written to a temporary directory and removed. ``quiet=False`` prints the finish
-    tables ``mace run`` prints. Progress is shown on stderr as by ``mace run``.
+    it is written to a temporary directory and removed. ``cell_size`` and ``exact`` are
+    ``--cell-size`` and ``--exact``. ``quiet=False`` prints the finish tables ``mace run``
+    prints. Progress is shown on stderr as by ``mace run``.
 
     Raises :class:`BadInput` with the command line's message for bad input.
     """
@@ -203,6 +205,7 @@ def run(
             threads=threads,
             log=log,
             cell_size=cell_size,
+            exact=bool(exact),
         )
         summary = pd.read_csv(run_dir / "summary.csv")
     finally:
