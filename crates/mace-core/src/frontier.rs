@@ -19,12 +19,19 @@ pub struct FrontierTracker {
     slot: Vec<u32>,
     /// Frontier cell indices, in no particular order (swap-remove).
     cells: Vec<u32>,
+    /// One bit per cell, set for frontier cells, so that they can be listed in ascending
+    /// order without a sort ([`Self::cells_ascending`]).
+    bits: Vec<u64>,
 }
 
 impl FrontierTracker {
     /// An empty tracker for grids of `geom`'s size (an all-unknown belief has no frontier).
     pub fn new(geom: &GridGeometry) -> Self {
-        Self { slot: vec![NOT_IN_SET; geom.len()], cells: Vec::new() }
+        Self {
+            slot: vec![NOT_IN_SET; geom.len()],
+            cells: Vec::new(),
+            bits: vec![0; geom.len().div_ceil(64)],
+        }
     }
 
     /// A tracker initialised from a whole belief. `O(map)`; use once, then [`Self::on_change`].
@@ -59,6 +66,27 @@ impl FrontierTracker {
         &self.cells
     }
 
+    /// The frontier cells in ascending index order, into `out` (cleared first).
+    ///
+    /// # Complexity
+    /// `O(min(F log F, map / 64 + F))` for the `F` frontier cells: a scan of the bits when
+    /// that is cheaper than sorting the cells, a sort otherwise.
+    pub fn cells_ascending(&self, out: &mut Vec<u32>) {
+        out.clear();
+        if self.bits.len() <= 16 * self.cells.len() {
+            for (k, &word) in self.bits.iter().enumerate() {
+                let mut m = word;
+                while m != 0 {
+                    out.push((k * 64) as u32 + m.trailing_zeros());
+                    m &= m - 1;
+                }
+            }
+        } else {
+            out.extend_from_slice(&self.cells);
+            out.sort_unstable();
+        }
+    }
+
     /// Must be called after cell `cell_idx` of `belief` went from unknown to known.
     ///
     /// # Complexity
@@ -80,7 +108,9 @@ impl FrontierTracker {
         if want && !have {
             self.slot[i] = self.cells.len() as u32;
             self.cells.push(i as u32);
+            self.bits[i / 64] |= 1 << (i % 64);
         } else if !want && have {
+            self.bits[i / 64] &= !(1 << (i % 64));
             let s = self.slot[i] as usize;
             self.cells.swap_remove(s);
             if let Some(&moved) = self.cells.get(s) {
@@ -168,9 +198,10 @@ pub fn extract_frontiers(
     }
     let stamp = scratch.stamp;
     let FrontierScratch { sorted, seen, queue, layer, .. } = scratch;
-    sorted.clear();
-    sorted.extend_from_slice(tracker.cells());
-    sorted.sort_unstable();
+    tracker.cells_ascending(sorted);
+    let cells = belief.cells();
+    let (w, h) = (i64::from(geom.width()), i64::from(geom.height()));
+    let free = |x: i64, y: i64| cells[(y * w + x) as usize] == Belief::Free;
     for &seed in sorted.iter() {
         if seen[seed as usize] == stamp {
             continue;
@@ -193,15 +224,19 @@ pub fn extract_frontiers(
             max_x = max_x.max(c.x);
             min_y = min_y.min(c.y);
             max_y = max_y.max(c.y);
+            let (x, y) = (i64::from(c.x), i64::from(c.y));
             for (k, (dx, dy)) in NEIGHBORS_8.into_iter().enumerate() {
-                let diagonal_ok = k < 4
-                    || (belief.is_free(Cell::new(c.x + dx, c.y))
-                        && belief.is_free(Cell::new(c.x, c.y + dy)));
-                if let Some(n) = geom.try_idx(Cell::new(c.x + dx, c.y + dy))
-                    && diagonal_ok
-                    && seen[n] != stamp
-                    && tracker.is_frontier(n)
-                {
+                let (nx, ny) = (x + i64::from(dx), y + i64::from(dy));
+                if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                    continue;
+                }
+                // A diagonal step needs both cells it passes free (no corner cutting); both
+                // lie inside the grid when its end does.
+                if k >= 4 && !(free(nx, y) && free(x, ny)) {
+                    continue;
+                }
+                let n = (ny * w + nx) as usize;
+                if seen[n] != stamp && tracker.is_frontier(n) {
                     seen[n] = stamp;
                     queue.push(n as u32);
                     layer.push(depth + 1);
@@ -342,7 +377,34 @@ mod tests {
             let mut a = t.cells().to_vec();
             a.sort_unstable();
             let want: Vec<u32> = (0..geom.len() as u32).filter(|&i| is_frontier_cell(&b, i as usize)).collect();
-            prop_assert_eq!(a, want);
+            prop_assert_eq!(&a, &want);
+            // 3 words for at least one cell: the listing scans the bits.
+            let mut listed = Vec::new();
+            t.cells_ascending(&mut listed);
+            prop_assert_eq!(listed, want);
+        }
+
+        #[test]
+        fn ascending_listing_sorts_when_the_map_is_wide(
+            reveals in proptest::collection::vec((0usize..40, 0usize..40, 0u8..2), 1..6),
+        ) {
+            // 100 x 100 cells are 157 words, more than 16 per frontier cell for the few
+            // cells a handful of reveals makes: the listing sorts.
+            let geom = GridGeometry::new(100, 100, 1.0, [0.0, 0.0]).unwrap();
+            let mut b = BeliefGrid::unknown(geom);
+            let mut t = FrontierTracker::new(&geom);
+            for (x, y, k) in reveals {
+                let i = y * 100 + x;
+                if b.at(i) == Belief::Unknown {
+                    b.set(i, if k == 0 { Belief::Free } else { Belief::Occupied });
+                    t.on_change(&b, i);
+                }
+            }
+            prop_assert!(t.bits.len() > 16 * t.len());
+            let want: Vec<u32> = (0..geom.len() as u32).filter(|&i| is_frontier_cell(&b, i as usize)).collect();
+            let mut listed = Vec::new();
+            t.cells_ascending(&mut listed);
+            prop_assert_eq!(listed, want);
         }
     }
 }
