@@ -1,7 +1,7 @@
 # Parameters for the shipped map `urban` (see docs/config.md for every field: unit, default, meaning).
 # Shared by all three strategies; `mace run --map urban` uses this file unless --config is given.
-# windows.interval_steps, lookahead_steps and missed_limit were tuned on seeds 100-119
-# (docs/tuning.md); everything else is SimConfig::scaled_for(the map's size).
+# windows.interval_steps, lookahead_steps and missed_limit were chosen by `mace tune` on seeds
+# 100-119 (docs/tuning.md); everything else is SimConfig::scaled_for(the map's size).
 team_size: 3
 lidar_range_m: 200.0
 gain_range_m: 60.0
@@ -32,11 +32,11 @@ exploration:
     alignment: 0.5
     spread: 0.3
 windows:
-  interval_steps: 993
+  interval_steps: 662
   lookahead_steps: 99
   slack_steps: 44
   wait_steps: 44
-  missed_limit: 4
+  missed_limit: 6
   forced_wait_steps: 177
   meeting_timeout_steps: 177
   graph_spacing_m: 5.0

@@ -1003,7 +1003,7 @@ fn config_overlays_keep_the_maps_own_values() {
     let cfg = &entry["config"];
     assert_eq!(cfg["team_size"].as_u64(), Some(5), "the file's field");
     assert_eq!(cfg["windows"]["interval_steps"].as_u64(), Some(450), "configs/maze.yaml's Δc");
-    assert_eq!(cfg["windows"]["lookahead_steps"].as_u64(), Some(68));
+    assert_eq!(cfg["windows"]["lookahead_steps"].as_u64(), Some(45));
     assert_eq!(cfg["windows"]["slack_steps"].as_u64(), Some(25), "--set");
     assert_eq!(cfg["max_steps"].as_u64(), Some(2));
     let source = entry["config_source"].as_str().unwrap();
@@ -1093,8 +1093,8 @@ fn config_errors_name_the_field_once() {
     assert_bad_input(&out, &["did you mean `windows.lookahead_steps`?"]);
     let out = run(&["--set", "team_size=lots"]);
     assert_bad_input(&out, &["--set team_size=lots: field `team_size`", "whole number"]);
-    let out = run(&["--set", "windows.interval_steps=50"]);
-    assert_bad_input(&out, &["map `maze`", "field `windows.lookahead_steps`", "(50)"]);
+    let out = run(&["--set", "windows.interval_steps=40"]);
+    assert_bad_input(&out, &["map `maze`", "field `windows.lookahead_steps`", "(40)"]);
     let out = run(&["--set", "comm.model=disk"]);
     assert_bad_input(&out, &["field `comm.range_m`: missing"]);
     let out = run(&["--set", "team_size"]);

@@ -355,13 +355,11 @@ fn tune_bad_input_is_one_line_and_writes_nothing() {
 /// MACE trials and 20 Opportunistic; about four minutes in a release build on two busy
 /// cores): `cargo test --release -p mace-cli -- --ignored tune_maze`.
 ///
-/// Its rows are `mace run`'s trials with the shipped config: the documented choice (`Δc`
-/// 450, `δ` 68, `missed_limit` 2) has the mean of docs/tuning.md's "MACE now" column (3035)
-/// and Opportunistic that of "Opportunistic now" (2977). On the current code the rule does
-/// **not** pick the documented values on this grid: it picks `Δc` 450, `δ` 45,
-/// `missed_limit` 4 (mean 2842). docs/tuning.md says the values were not re-tuned after the
-/// code changes that moved every trial; when it is regenerated with `mace tune`, update the
-/// expected choice here.
+/// Its rows are `mace run`'s trials with the shipped config, whose window fields the grid
+/// replaces: the rule picks docs/tuning.md's maze choice (`Δc` 450, `δ` 45, `missed_limit`
+/// 4, mean 2842, what `mace tune --map maze,tunnels,tunnels_modified,urban` chose in two
+/// stages), Opportunistic has its mean (2977), and the values the maze was tuned to by hand
+/// before `mace tune` existed (450, 68, 2) have their mean on the current code (3035).
 #[test]
 #[ignore = "runs 180 maze trials; use a release build: cargo test --release -p mace-cli -- --ignored tune_maze"]
 fn tune_maze_small_grid() {
@@ -389,22 +387,25 @@ fn tune_maze_small_grid() {
     let (h, rows) = read_csv(&dir.path("t/tuning.csv"));
     assert_eq!(rows.len(), 8);
     let get = |r: &Vec<String>, c: &str| r[column(&h, c)].clone();
-    let documented = rows
-        .iter()
-        .find(|r| {
-            (get(r, "interval_steps"), get(r, "lookahead_steps"), get(r, "missed_limit"))
-                == ("450".into(), "68".into(), "2".into())
-        })
-        .expect("the documented row");
+    let row = |v: (&str, &str, &str)| {
+        rows.iter()
+            .find(|r| {
+                (get(r, "interval_steps"), get(r, "lookahead_steps"), get(r, "missed_limit"))
+                    == (v.0.into(), v.1.into(), v.2.into())
+            })
+            .unwrap_or_else(|| panic!("row {v:?}"))
+    };
     let mean = |r: &Vec<String>, c: &str| get(r, c).parse::<f64>().unwrap().round();
-    assert_eq!(mean(documented, "mean_finish_steps"), 3035.0, "docs/tuning.md: MACE now");
-    assert_eq!(mean(documented, "opportunistic_mean_finish_steps"), 2977.0, "Opportunistic now");
+    let documented = row(("450", "45", "4"));
+    assert_eq!(mean(documented, "mean_finish_steps"), 2842.0, "docs/tuning.md's maze choice");
+    assert_eq!(mean(documented, "opportunistic_mean_finish_steps"), 2977.0, "Opportunistic");
+    assert_eq!(mean(row(("450", "68", "2")), "mean_finish_steps"), 3035.0, "the hand-tuned values");
     let yaml: serde_yaml::Value =
         serde_yaml::from_str(&fs::read_to_string(dir.0.join("t/tuned.yaml")).unwrap()).unwrap();
     let w = &yaml["windows"];
     assert_eq!(
         (w["interval_steps"].as_u64(), w["lookahead_steps"].as_u64(), w["missed_limit"].as_u64()),
         (Some(450), Some(45), Some(4)),
-        "the current code's choice on this grid (docs/tuning.md's is 450, 68, 2)"
+        "docs/tuning.md's maze choice"
     );
 }

@@ -120,7 +120,7 @@ pub struct WindowConfig {
     /// tuned shipped configs ([`FITTED_INTERVAL_FACTOR`] × [`REFERENCE_INTERVAL_STEPS`]).
     pub interval_steps: u64,
     /// `δ`: a MACE robot starts communication-aware planning this many steps before a
-    /// window. Default 70, fitted to the tuned shipped configs
+    /// window. Default 50, fitted to the tuned shipped configs
     /// ([`FITTED_LOOKAHEAD_SHARE`] of `interval_steps`).
     pub lookahead_steps: u64,
     /// `Δt_slack`: a corridor reachable within the budget plus this many steps is still
@@ -330,15 +330,15 @@ pub const GAIN_RANGE_BLOCKS: f64 = 30.0;
 pub const REFERENCE_INTERVAL_STEPS: u64 = 150;
 
 /// The default `Δc` as a multiple of `k` × [`REFERENCE_INTERVAL_STEPS`]: the geometric mean
-/// of what tuning chose on the four shipped maps (maze 450 = 3 × 150, tunnels and
-/// tunnels_modified 518 = 2 × 259, urban 993 = 3 × 331), `√6 ≈ 2.449`. A map without a config
+/// of what `mace tune` chose on the four shipped maps (maze 450 = 3 × 150, tunnels 777 =
+/// 3 × 259, tunnels_modified 518 = 2 × 259, urban 662 = 2 × 331), `√6 ≈ 2.449`. A map without a config
 /// thus gets `Δc ≈ 1.04 ×` its diagonal crossing time (at 1 m per step). A test in `mace-cli`
 /// recomputes it from the shipped configs.
 pub const FITTED_INTERVAL_FACTOR: f64 = 2.449;
 
 /// The default `δ` as a share of `Δc`: the geometric mean of the tuned shares (maze
-/// 68/450 = 0.15, tunnels and tunnels_modified 155/518 = 0.30, urban 99/993 = 0.10), 0.19.
-pub const FITTED_LOOKAHEAD_SHARE: f64 = 0.19;
+/// 45/450 = 0.10, tunnels 117/777, tunnels_modified 78/518 and urban 99/662 = 0.15), 0.136.
+pub const FITTED_LOOKAHEAD_SHARE: f64 = 0.136;
 
 /// `Δc` on the reference map: [`FITTED_INTERVAL_FACTOR`] × [`REFERENCE_INTERVAL_STEPS`].
 const fn fitted_interval_steps() -> u64 {
@@ -541,7 +541,7 @@ mod tests {
             SimConfig::from_yaml("team_size: 5\nwindows:\n  interval_steps: 300\n").unwrap();
         assert_eq!(partial.team_size, 5);
         assert_eq!(partial.windows.interval_steps, 300);
-        assert_eq!(partial.windows.lookahead_steps, 70);
+        assert_eq!(partial.windows.lookahead_steps, 50);
     }
 
     #[test]
@@ -600,7 +600,7 @@ mod tests {
         let c = SimConfig::scaled_for([500.0, 500.0], 1.0);
         let k = 500f64.hypot(500.0) / 250f64.hypot(250.0);
         assert_eq!(c.windows.interval_steps, (367.0 * k).round() as u64);
-        assert_eq!(c.windows.lookahead_steps, (70.0 * k).round() as u64);
+        assert_eq!(c.windows.lookahead_steps, (50.0 * k).round() as u64);
         assert!((c.exploration.region_radius_m - 40.0 * k).abs() < 1e-9);
         assert!(c.validate().is_ok());
         assert_eq!(SimConfig::scaled_for([250.0, 250.0], 1.0), SimConfig::default());

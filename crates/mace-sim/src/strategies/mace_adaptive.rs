@@ -1,5 +1,5 @@
 //! MACE-adaptive: the combination of MACE variants chosen on the tuning seeds 100–119
-//! (`docs/tuning.md` says what was tried and why this set).
+//! (`docs/tuning-by-hand.md` says what was tried and why this set).
 //!
 //! See `docs/strategies.md` ("Variants of MACE") for each mechanism. Mechanisms outside the set
 //! follow `variants:`. This file holds the combination, [`Variants::adaptive`]; the mechanism it
@@ -13,7 +13,7 @@ use crate::strategy::StrategyInfo;
 pub(crate) const INFO: StrategyInfo = StrategyInfo {
     name: "mace-adaptive",
     label: "MACE-adaptive",
-    description: "MACE with the variant set chosen on tuning seeds: partner-aware pursuit (docs/tuning.md)",
+    description: "MACE with the variant set chosen on tuning seeds: partner-aware pursuit (docs/tuning-by-hand.md)",
     records_windows: true,
     build: |config, geom| {
         Box::new(Mace::with_variants(config, geom, Variants::adaptive(&config.variants)))
@@ -22,7 +22,7 @@ pub(crate) const INFO: StrategyInfo = StrategyInfo {
 
 impl Variants {
     /// `mace-adaptive`: the combination chosen on the tuning seeds 100–119
-    /// (`docs/tuning.md`, "MACE variants"): of the single mechanisms and the combinations
+    /// (`docs/tuning-by-hand.md`, "MACE variants"): of the single mechanisms and the combinations
     /// tried, partner-aware pursuit alone had the lowest mean change in finish time against
     /// the paper's MACE over the four shipped maps; adding frontier-preferring corridors,
     /// region anchors or the cap made that mean worse. The other mechanisms follow `v`.

@@ -571,7 +571,7 @@ fn ablation_section(md: &mut String, inp: &ReportInputs<'_>, ab: &Ablation) {
          pursuit on the same maps and seeds as above (run directory `<out>/ablation`), each paired with the \
          paper's three on the same seeds. The variants' mechanisms and parameters are in \
          [`strategies.md`](strategies.md) and [`config.md`](config.md); they were chosen on seeds {}–{} only \
-         ([`tuning.md`](tuning.md)). \
+         ([`tuning-by-hand.md`](tuning-by-hand.md)). \
          {} of the variants' {} trials finished.\n",
         TUNING_SEEDS.start,
         TUNING_SEEDS.end - 1,
