@@ -21,17 +21,146 @@
 use crate::grid::{Belief, BeliefGrid, Cell, GridGeometry};
 use crate::visibility::{FovScratch, Octant, RowReader, Runs, push_run, scan_with};
 
+/// `N` flags per cell of a `width` x `height` grid as bit planes along the rows and along
+/// the columns, so that a stretch of an octant row is a few words of one line: the storage
+/// of [`BeliefBits`] (per cell) and of `coarse_gain::CoarseBelief` (per block).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Planes<const N: usize> {
+    width: usize,
+    /// Words per row (`⌈width / 64⌉`) and per column (`⌈height / 64⌉`).
+    row_words: usize,
+    col_words: usize,
+    /// Row `y`, bit `x`: the `N` planes' words, row after row.
+    pub(crate) rows: Vec<[u64; N]>,
+    /// Column `x`, bit `y`: the same planes, column after column.
+    cols: Vec<[u64; N]>,
+}
+
+impl<const N: usize> Planes<N> {
+    /// Planes with every flag clear.
+    pub(crate) fn new(width: usize, height: usize) -> Self {
+        let (row_words, col_words) = (width.div_ceil(64), height.div_ceil(64));
+        Self {
+            width,
+            row_words,
+            col_words,
+            rows: vec![[0; N]; height * row_words],
+            cols: vec![[0; N]; width * col_words],
+        }
+    }
+
+    /// Sets the flags of the cell with flat index `idx`, one per plane.
+    #[inline]
+    pub(crate) fn set(&mut self, idx: usize, flags: [bool; N]) {
+        let (x, y) = (idx % self.width, idx / self.width);
+        let row = &mut self.rows[y * self.row_words + x / 64];
+        let col = &mut self.cols[x * self.col_words + y / 64];
+        let (rb, cb) = (1u64 << (x % 64), 1u64 << (y % 64));
+        for (k, &on) in flags.iter().enumerate() {
+            if on {
+                row[k] |= rb;
+                col[k] |= cb;
+            } else {
+                row[k] &= !rb;
+                col[k] &= !cb;
+            }
+        }
+    }
+
+    /// Whether the cell `(x, y)`, inside the grid, has plane `k`'s flag.
+    #[inline]
+    pub(crate) fn has(&self, k: usize, x: usize, y: usize) -> bool {
+        self.rows[y * self.row_words + x / 64][k] >> (x % 64) & 1 == 1
+    }
+
+    /// The words of the line (a grid row or column) that octant row `d` lies on, the
+    /// position of octant column 0 on it, and the line's index (its `y` for a row, `x` for a
+    /// column).
+    #[inline]
+    pub(crate) fn line(&self, oct: &Octant, d: i64) -> (&[[u64; N]], i64, usize) {
+        let (ox, oy) = (i64::from(oct.origin.x), i64::from(oct.origin.y));
+        let (plane, words, line, base) = if oct.swap {
+            (&self.rows, self.row_words, oy + i64::from(oct.major) * d, ox)
+        } else {
+            (&self.cols, self.col_words, ox + i64::from(oct.major) * d, oy)
+        };
+        let start = line as usize * words;
+        (&plane[start..start + words], base, line as usize)
+    }
+}
+
+/// How many positions `a..=b` of a line have plane `plane`'s flag. Words wholly set or
+/// wholly clear within the stretch are common (open unexplored space, the known interior)
+/// and need no popcount, which the baseline x86-64 target has no instruction for.
+#[inline]
+pub(crate) fn count_in<const N: usize>(
+    words: &[[u64; N]],
+    plane: usize,
+    a: usize,
+    b: usize,
+) -> u32 {
+    let mut n = 0;
+    for (k, word) in words.iter().enumerate().take(b / 64 + 1).skip(a / 64) {
+        let mask = stretch_mask(k, a, b);
+        let m = word[plane] & mask;
+        n += if m == 0 {
+            0
+        } else if m == mask {
+            (b.min(k * 64 + 63) + 1 - a.max(k * 64)) as u32
+        } else {
+            m.count_ones()
+        };
+    }
+    n
+}
+
+/// The bits of plane `plane` in word `k` of a line at positions `a..=b`.
+#[inline]
+fn masked<const N: usize>(words: &[[u64; N]], plane: usize, k: usize, a: usize, b: usize) -> u64 {
+    words[k][plane] & stretch_mask(k, a, b)
+}
+
+/// Pushes the octant columns `e.0..=e.1` of a line whose positions have plane `plane`'s flag
+/// (the blocking ones) onto `runs`, in ascending column order: ascending positions when the
+/// octant's columns run forward along the line, descending ones when they run backward.
+#[inline]
+pub(crate) fn push_flagged<const N: usize>(
+    words: &[[u64; N]],
+    plane: usize,
+    oct: &Octant,
+    base: i64,
+    e: (i64, i64),
+    runs: &mut Runs,
+) {
+    let (a, b) = span(oct, base, e.0, e.1);
+    if oct.minor > 0 {
+        for k in a / 64..=b / 64 {
+            let mut m = masked(words, plane, k, a, b);
+            while m != 0 {
+                let p = (k * 64 + m.trailing_zeros() as usize) as i64;
+                push_run(runs, p - base, p - base);
+                m &= m - 1;
+            }
+        }
+    } else {
+        for k in (a / 64..=b / 64).rev() {
+            let mut m = masked(words, plane, k, a, b);
+            while m != 0 {
+                let top = 63 - m.leading_zeros() as usize;
+                let p = (k * 64 + top) as i64;
+                push_run(runs, base - p, base - p);
+                m &= !(1u64 << top);
+            }
+        }
+    }
+}
+
 /// Unknown and occupied cells of a belief, as bits along rows and along columns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BeliefBits {
     geom: GridGeometry,
-    /// Words per row (`⌈width / 64⌉`) and per column (`⌈height / 64⌉`).
-    row_words: usize,
-    col_words: usize,
-    /// Row `y`, bit `x`: `[unknown, occupied]` words, row after row.
-    rows: Vec<[u64; 2]>,
-    /// Column `x`, bit `y`: `[unknown, occupied]` words, column after column.
-    cols: Vec<[u64; 2]>,
+    /// Planes `[unknown, occupied]`.
+    planes: Planes<2>,
 }
 
 const UNKNOWN: usize = 0;
@@ -41,14 +170,7 @@ impl BeliefBits {
     /// The bits of a belief in which every cell is unknown.
     pub fn unknown(geom: &GridGeometry) -> Self {
         let (w, h) = (geom.width() as usize, geom.height() as usize);
-        let (row_words, col_words) = (w.div_ceil(64), h.div_ceil(64));
-        let mut bits = Self {
-            geom: *geom,
-            row_words,
-            col_words,
-            rows: vec![[0, 0]; h * row_words],
-            cols: vec![[0, 0]; w * col_words],
-        };
+        let mut bits = Self { geom: *geom, planes: Planes::new(w, h) };
         for i in 0..geom.len() {
             bits.set(i, Belief::Unknown);
         }
@@ -69,21 +191,7 @@ impl BeliefBits {
     /// Records that cell `idx` now holds `state`.
     #[inline]
     pub fn set(&mut self, idx: usize, state: Belief) {
-        let w = self.geom.width() as usize;
-        let (x, y) = (idx % w, idx / w);
-        let flags = [state == Belief::Unknown, state == Belief::Occupied];
-        let row = &mut self.rows[y * self.row_words + x / 64];
-        let col = &mut self.cols[x * self.col_words + y / 64];
-        for (k, &on) in flags.iter().enumerate() {
-            let (rb, cb) = (1u64 << (x % 64), 1u64 << (y % 64));
-            if on {
-                row[k] |= rb;
-                col[k] |= cb;
-            } else {
-                row[k] &= !rb;
-                col[k] &= !cb;
-            }
-        }
+        self.planes.set(idx, [state == Belief::Unknown, state == Belief::Occupied]);
     }
 
     /// Information gain of standing at `pos`, exactly
@@ -98,31 +206,12 @@ impl BeliefBits {
         scan_with(pos, range_cells, &self.geom, &mut reader, scratch);
         reader.gain
     }
-
-    /// Whether the cell `(x, y)`, inside the grid, has plane `k`'s bit.
-    #[inline]
-    fn has(&self, k: usize, x: usize, y: usize) -> bool {
-        self.rows[y * self.row_words + x / 64][k] >> (x % 64) & 1 == 1
-    }
 }
 
 /// Counts the unknown cells a scan sees, blocked by the occupied ones.
 struct GainReader<'a> {
     bits: &'a BeliefBits,
     gain: u32,
-}
-
-/// The words of one line (a grid row or column) and the position of octant column 0 on it.
-#[inline]
-fn line<'a>(bits: &'a BeliefBits, oct: &Octant, d: i64) -> (&'a [[u64; 2]], i64) {
-    let (ox, oy) = (i64::from(oct.origin.x), i64::from(oct.origin.y));
-    let (plane, words, line, base) = if oct.swap {
-        (&bits.rows, bits.row_words, oy + i64::from(oct.major) * d, ox)
-    } else {
-        (&bits.cols, bits.col_words, ox + i64::from(oct.major) * d, oy)
-    };
-    let start = line as usize * words;
-    (&plane[start..start + words], base)
 }
 
 /// Positions `a..=b` on a line of octant columns `lo..=hi`, `base` being column 0's.
@@ -143,68 +232,27 @@ pub(crate) fn stretch_mask(k: usize, a: usize, b: usize) -> u64 {
     lo & hi
 }
 
-/// The bits of plane `plane` in word `k` of a line at positions `a..=b`.
-#[inline]
-fn masked(words: &[[u64; 2]], plane: usize, k: usize, a: usize, b: usize) -> u64 {
-    words[k][plane] & stretch_mask(k, a, b)
-}
-
 impl RowReader for GainReader<'_> {
     #[inline]
     fn origin(&mut self, idx: usize, _cell: Cell) {
         let w = self.bits.geom.width() as usize;
-        self.gain += u32::from(self.bits.has(UNKNOWN, idx % w, idx / w));
+        self.gain += u32::from(self.bits.planes.has(UNKNOWN, idx % w, idx / w));
     }
 
     #[inline]
     fn blocks(&self, oct: &Octant, d: i64, c: i64) -> bool {
         let cell = oct.cell(d, c);
-        self.bits.has(OCCUPIED, cell.x as usize, cell.y as usize)
+        self.bits.planes.has(OCCUPIED, cell.x as usize, cell.y as usize)
     }
 
     #[inline]
     fn row(&mut self, oct: &Octant, d: i64, e: (i64, i64), v: (i64, i64), runs: &mut Runs) {
-        let (words, base) = line(self.bits, oct, d);
+        let (words, base, _) = self.bits.planes.line(oct, d);
         if v.0 <= v.1 {
             let (a, b) = span(oct, base, v.0, v.1);
-            for (k, word) in words.iter().enumerate().take(b / 64 + 1).skip(a / 64) {
-                // Words wholly unknown or wholly known within the stretch are common (open
-                // unexplored space, the known interior) and need no popcount, which the
-                // baseline x86-64 target has no instruction for.
-                let mask = stretch_mask(k, a, b);
-                let m = word[UNKNOWN] & mask;
-                self.gain += if m == 0 {
-                    0
-                } else if m == mask {
-                    (b.min(k * 64 + 63) + 1 - a.max(k * 64)) as u32
-                } else {
-                    m.count_ones()
-                };
-            }
+            self.gain += count_in(words, UNKNOWN, a, b);
         }
-        // Blocking columns in ascending order: ascending positions when the octant's
-        // columns run forward along the line, descending ones when they run backward.
-        let (a, b) = span(oct, base, e.0, e.1);
-        if oct.minor > 0 {
-            for k in a / 64..=b / 64 {
-                let mut m = masked(words, OCCUPIED, k, a, b);
-                while m != 0 {
-                    let p = (k * 64 + m.trailing_zeros() as usize) as i64;
-                    push_run(runs, p - base, p - base);
-                    m &= m - 1;
-                }
-            }
-        } else {
-            for k in (a / 64..=b / 64).rev() {
-                let mut m = masked(words, OCCUPIED, k, a, b);
-                while m != 0 {
-                    let top = 63 - m.leading_zeros() as usize;
-                    let p = (k * 64 + top) as i64;
-                    push_run(runs, base - p, base - p);
-                    m &= !(1u64 << top);
-                }
-            }
-        }
+        push_flagged(words, OCCUPIED, oct, base, e, runs);
     }
 }
 
@@ -225,8 +273,8 @@ mod tests {
             bits.set(i, b);
         }
         assert_eq!(bits, BeliefBits::from_belief(&belief));
-        assert!(bits.has(OCCUPIED, 69, 0) && bits.has(OCCUPIED, 0, 2));
-        assert!(!bits.has(UNKNOWN, 5, 0) && bits.has(UNKNOWN, 6, 0));
+        assert!(bits.planes.has(OCCUPIED, 69, 0) && bits.planes.has(OCCUPIED, 0, 2));
+        assert!(!bits.planes.has(UNKNOWN, 5, 0) && bits.planes.has(UNKNOWN, 6, 0));
     }
 
     proptest! {

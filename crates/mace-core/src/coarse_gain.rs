@@ -26,11 +26,9 @@
 //! and the `B` blocking ones bordering the visible set, on a grid `factor²` times smaller
 //! than the map. Memory: three bytes and six bits per block.
 
-use crate::belief_bits::{span, stretch_mask};
+use crate::belief_bits::{Planes, count_in, push_flagged, span, stretch_mask};
 use crate::grid::{Belief, BeliefGrid, Cell, GridGeometry};
-use crate::visibility::{
-    FovScratch, Octant, RowReader, Runs, for_each_visible_idx, push_run, scan_with,
-};
+use crate::visibility::{FovScratch, Octant, RowReader, Runs, for_each_visible_idx, scan_with};
 
 /// Per block of a belief: how many of its cells are unknown, and whether one is occupied.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,13 +38,8 @@ pub struct CoarseBelief {
     geom: GridGeometry,
     unknown: Vec<u16>,
     occupied: Vec<bool>,
-    /// Words per row of blocks (`⌈width / 64⌉`) and per column (`⌈height / 64⌉`).
-    row_words: usize,
-    col_words: usize,
-    /// Row `y`, bit `x`: `[wholly unknown, partly unknown, occupied]` words, row after row.
-    rows: Vec<[u64; 3]>,
-    /// Column `x`, bit `y`: the same planes, column after column.
-    cols: Vec<[u64; 3]>,
+    /// Planes `[wholly unknown, partly unknown, occupied]` of the blocks.
+    planes: Planes<3>,
 }
 
 /// Plane of the blocks whose `factor²` cells are all unknown (never an edge block, which
@@ -88,18 +81,14 @@ impl CoarseBelief {
                 unknown.push((side(w, bx) * side(h, by)) as u16);
             }
         }
-        let (bw, bh) = (geom.width() as usize, geom.height() as usize);
-        let (row_words, col_words) = (bw.div_ceil(64), bh.div_ceil(64));
+        let planes = Planes::new(geom.width() as usize, geom.height() as usize);
         let mut c = Self {
             fine_width: w,
             factor,
             geom,
             occupied: vec![false; unknown.len()],
             unknown,
-            row_words,
-            col_words,
-            rows: vec![[0; 3]; bh * row_words],
-            cols: vec![[0; 3]; bw * col_words],
+            planes,
         };
         for b in 0..c.unknown.len() {
             c.refresh(b);
@@ -110,23 +99,9 @@ impl CoarseBelief {
     /// Sets block `b`'s bits from its count and flag.
     #[inline]
     fn refresh(&mut self, b: usize) {
-        let w = self.geom.width() as usize;
-        let (x, y) = (b % w, b / w);
         let all = (self.factor * self.factor) as u16;
         let u = self.unknown[b];
-        let flags = [u == all, u > 0 && u != all, self.occupied[b]];
-        let row = &mut self.rows[y * self.row_words + x / 64];
-        let col = &mut self.cols[x * self.col_words + y / 64];
-        let (rb, cb) = (1u64 << (x % 64), 1u64 << (y % 64));
-        for (k, &on) in flags.iter().enumerate() {
-            if on {
-                row[k] |= rb;
-                col[k] |= cb;
-            } else {
-                row[k] &= !rb;
-                col[k] &= !cb;
-            }
-        }
+        self.planes.set(b, [u == all, u > 0 && u != all, self.occupied[b]]);
     }
 
     /// The block side, in cells.
@@ -188,33 +163,6 @@ struct BlockReader<'a> {
     gain: u32,
 }
 
-impl CoarseBelief {
-    /// The words of one line of blocks (a row or a column), the position of octant column 0
-    /// on it, and the flat index of the block at position 0 with the index step along the
-    /// line.
-    #[inline]
-    fn line(&self, oct: &Octant, d: i64) -> (&[[u64; 3]], i64, usize, usize) {
-        let c = self;
-        let w = c.geom.width() as usize;
-        let (ox, oy) = (i64::from(oct.origin.x), i64::from(oct.origin.y));
-        let (plane, words, line, base, first, step) = if oct.swap {
-            let y = (oy + i64::from(oct.major) * d) as usize;
-            (&c.rows, c.row_words, y, ox, y * w, 1)
-        } else {
-            let x = (ox + i64::from(oct.major) * d) as usize;
-            (&c.cols, c.col_words, x, oy, x, w)
-        };
-        let start = line * words;
-        (&plane[start..start + words], base, first, step)
-    }
-}
-
-/// The occupied blocks in word `k` of a line at positions `a..=b`.
-#[inline]
-fn occupied_bits(words: &[[u64; 3]], k: usize, a: usize, b: usize) -> u64 {
-    words[k][OCCUPIED] & stretch_mask(k, a, b)
-}
-
 impl RowReader for BlockReader<'_> {
     #[inline]
     fn origin(&mut self, idx: usize, _cell: Cell) {
@@ -229,24 +177,15 @@ impl RowReader for BlockReader<'_> {
     #[inline]
     fn row(&mut self, oct: &Octant, d: i64, e: (i64, i64), v: (i64, i64), runs: &mut Runs) {
         let blocks = self.blocks;
-        let (words, base, first, step) = blocks.line(oct, d);
+        let (words, base, line) = blocks.planes.line(oct, d);
         if v.0 <= v.1 {
             let (a, b) = span(oct, base, v.0, v.1);
-            let all = blocks.factor * blocks.factor;
+            self.gain += count_in(words, FULL, a, b) * blocks.factor * blocks.factor;
+            // The flat index of the block at position 0 of the line, and the step along it.
+            let w = blocks.geom.width() as usize;
+            let (first, step) = if oct.swap { (line * w, 1) } else { (line, w) };
             for (k, word) in words.iter().enumerate().take(b / 64 + 1).skip(a / 64) {
-                let mask = stretch_mask(k, a, b);
-                // Wholly unknown words need no popcount (the baseline x86-64 target has no
-                // instruction for it): open unexplored space is the common case.
-                let full = word[FULL] & mask;
-                let n_full = if full == 0 {
-                    0
-                } else if full == mask {
-                    (b.min(k * 64 + 63) + 1 - a.max(k * 64)) as u32
-                } else {
-                    full.count_ones()
-                };
-                self.gain += n_full * all;
-                let mut part = word[PART] & mask;
+                let mut part = word[PART] & stretch_mask(k, a, b);
                 while part != 0 {
                     let p = k * 64 + part.trailing_zeros() as usize;
                     self.gain += u32::from(blocks.unknown[first + p * step]);
@@ -254,29 +193,7 @@ impl RowReader for BlockReader<'_> {
                 }
             }
         }
-        // Blocking columns in ascending order: ascending positions when the octant's
-        // columns run forward along the line, descending ones when they run backward.
-        let (a, b) = span(oct, base, e.0, e.1);
-        if oct.minor > 0 {
-            for k in a / 64..=b / 64 {
-                let mut m = occupied_bits(words, k, a, b);
-                while m != 0 {
-                    let p = (k * 64 + m.trailing_zeros() as usize) as i64;
-                    push_run(runs, p - base, p - base);
-                    m &= m - 1;
-                }
-            }
-        } else {
-            for k in (a / 64..=b / 64).rev() {
-                let mut m = occupied_bits(words, k, a, b);
-                while m != 0 {
-                    let top = 63 - m.leading_zeros() as usize;
-                    let p = (k * 64 + top) as i64;
-                    push_run(runs, base - p, base - p);
-                    m &= !(1u64 << top);
-                }
-            }
-        }
+        push_flagged(words, OCCUPIED, oct, base, e, runs);
     }
 }
 
@@ -326,8 +243,8 @@ mod tests {
         assert_eq!((c.geometry().width(), c.geometry().height()), (3, 2));
         assert_eq!(c.unknown, [16, 16, 8, 12, 12, 6]);
         // Only the two interior-size blocks are wholly unknown; the edge ones are partly so.
-        assert_eq!(c.rows[0], [0b011, 0b100, 0]);
-        assert_eq!(c.rows[1], [0, 0b111, 0]);
+        assert_eq!(c.planes.rows[0], [0b011, 0b100, 0]);
+        assert_eq!(c.planes.rows[1], [0, 0b111, 0]);
         assert_eq!(c.unknown.iter().map(|&u| u32::from(u)).sum::<u32>(), 70);
         assert!((c.geometry().resolution_m() - 0.2).abs() < 1e-12);
     }
