@@ -1,7 +1,8 @@
 //! Criterion benches of the kernels that dominate a trial on a fine map: the ROS map
 //! `../shared/maps/ros/depot.yaml` (604 x 307 cells of 0.05 m), with the ranges of the
 //! defaults scaled for it (`SimConfig::scaled_for`): the LiDAR sensor (200 m, the whole map)
-//! into an empty belief, the information-gain ray cast (the scaled 5.75 m = 115 cells) at 16
+//! into an empty belief and where the cells in view are known, cell by cell and on bit planes
+//! as a trial senses (`belief_bits::sense_bits`), the information-gain ray cast (the scaled 5.75 m = 115 cells) at 16
 //! frontier-like cells of a half-known belief (cell by cell, from the belief's bit planes as
 //! the gain cache casts it on 1 m maps, and on blocks of `gain_cell_m` as it casts it on
 //! finer maps), the robot's distance field over every believed-free cell,
@@ -14,7 +15,7 @@
 //! Run: `cargo bench -p mace-benches --bench fine` (about a minute).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mace_core::belief_bits::BeliefBits;
+use mace_core::belief_bits::{BeliefBits, TruthBits, UnknownBits, sense_bits};
 use mace_core::coarse_gain::CoarseBelief;
 use mace_core::distance_field::DistanceField;
 use mace_core::formats::ros;
@@ -120,6 +121,49 @@ fn bench_map(c: &mut Criterion, label: &str, truth: &TruthGrid, cfg: &SimConfig)
             |belief| sense(truth, belief, black_box(start), lidar, &mut fov, |_, _| ()),
             criterion::BatchSize::LargeInput,
         )
+    });
+    // On bit planes, as a trial senses: the truth's occupied cells and the cells the
+    // belief may not know yet.
+    let truth_bits = TruthBits::new(truth);
+    let all_unknown = UnknownBits::all(&geom);
+    group.bench_function("sense_bits_empty_belief", |b| {
+        b.iter_batched_ref(
+            || empty.clone(),
+            |belief| {
+                sense_bits(
+                    truth,
+                    &truth_bits,
+                    belief,
+                    &all_unknown,
+                    black_box(start),
+                    lidar,
+                    &mut fov,
+                    |_, _| (),
+                )
+            },
+            criterion::BatchSize::LargeInput,
+        )
+    });
+    // Where a robot senses most steps: the cells in view are known already.
+    let mut known_here = empty.clone();
+    let mut known_bits = UnknownBits::all(&geom);
+    sense(truth, &mut known_here, start, lidar, &mut fov, |i, _| known_bits.known(i));
+    group.bench_function("sense_known_surroundings", |b| {
+        b.iter(|| sense(truth, &mut known_here, black_box(start), lidar, &mut fov, |_, _| ()))
+    });
+    group.bench_function("sense_bits_known_surroundings", |b| {
+        b.iter(|| {
+            sense_bits(
+                truth,
+                &truth_bits,
+                &mut known_here,
+                &known_bits,
+                black_box(start),
+                lidar,
+                &mut fov,
+                |_, _| (),
+            )
+        })
     });
     group.bench_function("information_gain_half_known_x16", |b| {
         b.iter(|| {

@@ -1,6 +1,7 @@
 //! Criterion benches of the per-step kernels on the shipped `urban` map (600 x 500 cells,
 //! 1 m per cell): the LiDAR sensor (`sense`, 200 m) into an empty belief and into one that
-//! already knows the surroundings, the information-gain ray cast (60 m) on a half-known
+//! already knows the surroundings, cell by cell and on bit planes as a trial senses
+//! (`belief_bits::sense_bits`), the information-gain ray cast (60 m) on a half-known
 //! belief (cell by cell, and from the belief's bit planes as the gain cache casts it), the
 //! integer distance field (`DistanceField::compute`) over every free cell, for
 //! comparison the exact f64 Dijkstra of `paths`, and the field's incremental update
@@ -11,7 +12,7 @@
 //! Run: `cargo bench -p mace-benches --bench kernels` (about a minute).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use mace_core::belief_bits::BeliefBits;
+use mace_core::belief_bits::{BeliefBits, TruthBits, UnknownBits, sense_bits};
 use mace_core::distance_field::DistanceField;
 use mace_core::grid::{Belief, BeliefGrid, Cell, Grid, TruthGrid};
 use mace_core::mapgen::generate_shipped;
@@ -168,6 +169,46 @@ fn bench_kernels(c: &mut Criterion) {
             sense(
                 &truth,
                 &mut known_here,
+                black_box(street),
+                LIDAR_RANGE_CELLS,
+                &mut fov,
+                |_, _| (),
+            )
+        })
+    });
+    // On bit planes, as a trial senses: the truth's occupied cells and the cells the
+    // belief may not know yet.
+    let truth_bits = TruthBits::new(&truth);
+    let all_unknown = UnknownBits::all(&geom);
+    group.bench_function("sense_bits_200m_empty_belief", |b| {
+        b.iter_batched_ref(
+            || empty.clone(),
+            |belief| {
+                sense_bits(
+                    &truth,
+                    &truth_bits,
+                    belief,
+                    &all_unknown,
+                    black_box(street),
+                    LIDAR_RANGE_CELLS,
+                    &mut fov,
+                    |_, _| (),
+                )
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    let mut known_bits = UnknownBits::all(&geom);
+    for i in (0..known_here.len()).filter(|&i| known_here.at(i) != Belief::Unknown) {
+        known_bits.known(i);
+    }
+    group.bench_function("sense_bits_200m_known_surroundings", |b| {
+        b.iter(|| {
+            sense_bits(
+                &truth,
+                &truth_bits,
+                &mut known_here,
+                &known_bits,
                 black_box(street),
                 LIDAR_RANGE_CELLS,
                 &mut fov,

@@ -18,7 +18,7 @@
 //! `len`, and the `B` blocking cells bordering the visible set; the cell-by-cell scan costs
 //! `O(V + B + range)` for the `V` visible cells. Memory: four bits per cell.
 
-use crate::grid::{Belief, BeliefGrid, Cell, GridGeometry};
+use crate::grid::{Belief, BeliefGrid, Cell, GridGeometry, Truth, TruthGrid};
 use crate::visibility::{FovScratch, Octant, RowReader, Runs, push_run, scan_with};
 
 /// `N` flags per cell of a `width` x `height` grid as bit planes along the rows and along
@@ -47,6 +47,14 @@ impl<const N: usize> Planes<N> {
             rows: vec![[0; N]; height * row_words],
             cols: vec![[0; N]; width * col_words],
         }
+    }
+
+    /// Planes with every flag set (bits past the grid's edge too; no stretch reads them).
+    pub(crate) fn all_set(width: usize, height: usize) -> Self {
+        let mut planes = Self::new(width, height);
+        planes.rows.fill([!0; N]);
+        planes.cols.fill([!0; N]);
+        planes
     }
 
     /// Sets the flags of the cell with flat index `idx`, one per plane.
@@ -256,6 +264,158 @@ impl RowReader for GainReader<'_> {
     }
 }
 
+/// A map's occupied cells as bit planes: what blocks the LiDAR in [`sense_bits`].
+#[derive(Debug, Clone)]
+pub struct TruthBits {
+    geom: GridGeometry,
+    occupied: Planes<1>,
+}
+
+impl TruthBits {
+    /// The occupied cells of `truth`.
+    pub fn new(truth: &TruthGrid) -> Self {
+        let geom = *truth.geometry();
+        let mut occupied = Planes::new(geom.width() as usize, geom.height() as usize);
+        for (i, &t) in truth.cells().iter().enumerate() {
+            if t == Truth::Occupied {
+                occupied.set(i, [true]);
+            }
+        }
+        Self { geom, occupied }
+    }
+}
+
+/// The cells of a belief that may still be unknown, as bit planes: at first every cell,
+/// then each cell is cleared once it is known ([`Self::known`]). Cells only ever become
+/// known, so a cell cleared late costs [`sense_bits`] one look at the belief, never a cell.
+#[derive(Debug, Clone)]
+pub struct UnknownBits {
+    maybe_unknown: Planes<1>,
+}
+
+impl UnknownBits {
+    /// Every cell of a `geom` grid may be unknown.
+    pub fn all(geom: &GridGeometry) -> Self {
+        Self { maybe_unknown: Planes::all_set(geom.width() as usize, geom.height() as usize) }
+    }
+
+    /// Cell `idx` is known now.
+    #[inline]
+    pub fn known(&mut self, idx: usize) {
+        self.maybe_unknown.set(idx, [false]);
+    }
+}
+
+/// [`crate::sensing::sense`] on bit planes: the same cells learned, in the same order, with
+/// the same calls of `on_new`, but the scan finds the blocking cells of `truth` by bit scans
+/// of `truth_bits` and looks at the belief only where `unknown` has a bit, so that a stretch
+/// of known cells costs a few words instead of a look at each cell. `truth_bits` must be
+/// `truth`'s, and `unknown` must have the bit of every unknown cell of `belief`.
+///
+/// # Complexity
+/// `O(S · (1 + len / 64) + B + U + range)` for the `S` stretches the scan examines, the `B`
+/// blocking cells bordering the visible set and the `U` visible cells `unknown` flags.
+#[allow(clippy::too_many_arguments)]
+pub fn sense_bits(
+    truth: &TruthGrid,
+    truth_bits: &TruthBits,
+    belief: &mut BeliefGrid,
+    unknown: &UnknownBits,
+    pos: Cell,
+    range_cells: f64,
+    scratch: &mut FovScratch,
+    on_new: impl FnMut(usize, Belief),
+) -> usize {
+    debug_assert_eq!(truth.geometry(), belief.geometry());
+    debug_assert_eq!(truth_bits.geom, *truth.geometry());
+    let geom = *truth.geometry();
+    let mut reader = SenseReader {
+        truth: truth.cells(),
+        truth_bits,
+        belief: belief.cells_mut(),
+        unknown,
+        width: geom.width() as usize,
+        n_new: 0,
+        on_new,
+    };
+    scan_with(pos, range_cells, &geom, &mut reader, scratch);
+    reader.n_new
+}
+
+/// Learns the visible cells that `unknown` flags and the belief confirms, blocked by the
+/// truth's occupied cells.
+struct SenseReader<'a, F> {
+    truth: &'a [Truth],
+    truth_bits: &'a TruthBits,
+    belief: &'a mut [Belief],
+    unknown: &'a UnknownBits,
+    width: usize,
+    n_new: usize,
+    on_new: F,
+}
+
+impl<F: FnMut(usize, Belief)> SenseReader<'_, F> {
+    /// The visit of [`crate::sensing::sense`]: an unknown cell becomes what the truth holds.
+    #[inline]
+    fn learn(&mut self, i: usize) {
+        if self.belief[i] == Belief::Unknown {
+            let state = Belief::from(self.truth[i]);
+            self.belief[i] = state;
+            self.n_new += 1;
+            (self.on_new)(i, state);
+        }
+    }
+}
+
+impl<'a, F: FnMut(usize, Belief)> RowReader for SenseReader<'a, F> {
+    #[inline]
+    fn origin(&mut self, idx: usize, _cell: Cell) {
+        self.learn(idx);
+    }
+
+    #[inline]
+    fn blocks(&self, oct: &Octant, d: i64, c: i64) -> bool {
+        let cell = oct.cell(d, c);
+        self.truth_bits.occupied.has(0, cell.x as usize, cell.y as usize)
+    }
+
+    #[inline]
+    fn row(&mut self, oct: &Octant, d: i64, e: (i64, i64), v: (i64, i64), runs: &mut Runs) {
+        let unknown: &'a UnknownBits = self.unknown;
+        let width = self.width;
+        let (words, base, line) = unknown.maybe_unknown.line(oct, d);
+        if v.0 <= v.1 {
+            // In ascending octant columns, as the cell-by-cell scan visits them: ascending
+            // positions on the line when the columns run forward along it, else descending.
+            let (a, b) = span(oct, base, v.0, v.1);
+            let idx = |p: usize| {
+                if oct.swap { line * width + p } else { p * width + line }
+            };
+            if oct.minor > 0 {
+                for k in a / 64..=b / 64 {
+                    let mut m = masked(words, 0, k, a, b);
+                    while m != 0 {
+                        self.learn(idx(k * 64 + m.trailing_zeros() as usize));
+                        m &= m - 1;
+                    }
+                }
+            } else {
+                for k in (a / 64..=b / 64).rev() {
+                    let mut m = masked(words, 0, k, a, b);
+                    while m != 0 {
+                        let top = 63 - m.leading_zeros() as usize;
+                        self.learn(idx(k * 64 + top));
+                        m &= !(1u64 << top);
+                    }
+                }
+            }
+        }
+        let truth_bits: &'a TruthBits = self.truth_bits;
+        let (words, base, _) = truth_bits.occupied.line(oct, d);
+        push_flagged(words, 0, oct, base, e, runs);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -313,6 +473,62 @@ mod tests {
                 bits.information_gain(pos, range, &mut fov),
                 information_gain(&belief, pos, range, &mut fov)
             );
+        }
+
+        /// On random maps up to 150 x 150 cells with a random part already known, from any
+        /// cell, with any range, sensing on bit planes learns the same cells in the same order
+        /// as the cell-by-cell scan, also when some known cells still have their bit (the
+        /// planes may lag the belief) and when it senses twice.
+        #[test]
+        fn sensing_on_bits_equals_the_cell_by_cell_sensing(
+            w in 1u32..150, h in 1u32..150,
+            occupied in 0u64..60, known in 0u64..100, stale in 0u64..100,
+            seed in any::<u64>(),
+            ox in 0u32..150, oy in 0u32..150, ox2 in 0u32..150, oy2 in 0u32..150,
+            range in 0.0f64..90.0,
+        ) {
+            let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
+            let mut s = seed | 1;
+            let mut next = move || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                s
+            };
+            let truth_cells = (0..geom.len())
+                .map(|_| if next() % 100 < occupied { Truth::Occupied } else { Truth::Free })
+                .collect();
+            let truth: TruthGrid = Grid::from_cells(geom, truth_cells).unwrap();
+            let truth_bits = TruthBits::new(&truth);
+            let mut belief = BeliefGrid::unknown(geom);
+            let mut unknown = UnknownBits::all(&geom);
+            for i in 0..geom.len() {
+                if next() % 100 < known {
+                    belief.set(i, Belief::from(truth.at(i)));
+                    if next() % 100 >= stale {
+                        unknown.known(i);
+                    }
+                }
+            }
+            let mut reference = belief.clone();
+            let mut fov = FovScratch::new();
+            for (x, y) in [(ox, oy), (ox2, oy2)] {
+                let pos = Cell::new((x % w) as i32, (y % h) as i32);
+                let (mut seen, mut expected) = (Vec::new(), Vec::new());
+                let n = sense_bits(
+                    &truth, &truth_bits, &mut belief, &unknown, pos, range, &mut fov,
+                    |i, b| seen.push((i, b)),
+                );
+                let n_ref = crate::sensing::sense(
+                    &truth, &mut reference, pos, range, &mut fov, |i, b| expected.push((i, b)),
+                );
+                prop_assert_eq!(n, n_ref);
+                prop_assert_eq!(&seen, &expected);
+                prop_assert!(belief == reference);
+                for &(i, _) in &seen {
+                    unknown.known(i);
+                }
+            }
         }
     }
 }

@@ -5,6 +5,7 @@
 //! incremental (the journal of learned cells, the frontier tracker, the gain cache).
 
 use crate::gain_cache::GainCache;
+use mace_core::belief_bits::UnknownBits;
 use mace_core::distance_field::DistanceField;
 use mace_core::frontier::{Frontier, FrontierTracker};
 use mace_core::grid::{Belief, BeliefGrid, Cell, GridGeometry};
@@ -184,6 +185,9 @@ pub struct Robot {
     pub done: bool,
     /// Cached information gains.
     pub gains: GainCache,
+    /// The cells of `belief` that may still be unknown, for sensing: cleared from the
+    /// journal, so every unknown cell has its bit.
+    pub unknown: UnknownBits,
     /// Field from the region point (allocated on the first region).
     pub region_field: Option<RegionField>,
     /// Frontiers and region points of its last planning (for logs).
@@ -240,6 +244,7 @@ impl Robot {
             blacklist: Vec::new(),
             done: false,
             gains: GainCache::new(geom, gain_range_cells, gain_factor),
+            unknown: UnknownBits::all(geom),
             region_field: None,
             last_frontiers: Vec::new(),
             last_regions: Vec::new(),
@@ -301,6 +306,7 @@ impl Robot {
             let i = self.journal[k] as usize;
             self.frontiers.on_change(&self.belief, i);
             self.gains.touch(i, stamp, self.belief.at(i));
+            self.unknown.known(i);
             if self.belief.at(i) == Belief::Free {
                 on_free(i);
             }

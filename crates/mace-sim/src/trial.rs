@@ -15,9 +15,9 @@ use crate::strategy::StrategyHooks;
 use crate::view::{Activity, TrialView};
 use crate::windows::WindowRecord;
 use crate::workspace::Workspace;
+use mace_core::belief_bits::{TruthBits, sense_bits};
 use mace_core::grid::{Belief, Cell, TruthGrid};
 use mace_core::paths::astar;
-use mace_core::sensing::sense;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
@@ -55,6 +55,8 @@ pub fn start_cell_in(truth: &TruthGrid, component: &[u32], seed: u64) -> Option<
 /// The state of a running trial. Its strategy's hooks see it through a [`TrialView`].
 pub struct Trial<'a> {
     truth: &'a TruthGrid,
+    /// The truth's occupied cells as bit planes, for sensing.
+    truth_bits: TruthBits,
     p: Params<'a>,
     strategy: Strategy,
     hooks: Box<dyn StrategyHooks>,
@@ -136,6 +138,7 @@ impl<'a> Trial<'a> {
             .collect();
         let mut trial = Trial {
             truth,
+            truth_bits: TruthBits::new(truth),
             strategy,
             hooks,
             map_name: map_name.to_string(),
@@ -346,9 +349,16 @@ impl<'a> Trial<'a> {
         for r in &mut self.robots {
             let before = r.journal.len();
             let journal = &mut r.journal;
-            sense(self.truth, &mut r.belief, r.pos, range, &mut self.ws.fov, |i, _| {
-                journal.push(i as u32)
-            });
+            sense_bits(
+                self.truth,
+                &self.truth_bits,
+                &mut r.belief,
+                &r.unknown,
+                r.pos,
+                range,
+                &mut self.ws.fov,
+                |i, _| journal.push(i as u32),
+            );
             let coverage = &mut self.coverage;
             let id = r.id;
             let mut redundant = 0;
