@@ -129,8 +129,7 @@ fn masked<const N: usize>(words: &[[u64; N]], plane: usize, k: usize, a: usize, 
 }
 
 /// Pushes the octant columns `e.0..=e.1` of a line whose positions have plane `plane`'s flag
-/// (the blocking ones) onto `runs`, in ascending column order: ascending positions when the
-/// octant's columns run forward along the line, descending ones when they run backward.
+/// (the blocking ones) onto `runs`, in ascending column order.
 #[inline]
 pub(crate) fn push_flagged<const N: usize>(
     words: &[[u64; N]],
@@ -140,13 +139,30 @@ pub(crate) fn push_flagged<const N: usize>(
     e: (i64, i64),
     runs: &mut Runs,
 ) {
-    let (a, b) = span(oct, base, e.0, e.1);
+    for_each_flagged(words, plane, oct, base, e, |p| {
+        let c = if oct.minor > 0 { p as i64 - base } else { base - p as i64 };
+        push_run(runs, c, c);
+    });
+}
+
+/// Calls `f` with each position of the octant columns `cols.0..=cols.1` of a line that has
+/// plane `plane`'s flag, in ascending column order: ascending positions when the octant's
+/// columns run forward along the line, descending ones when they run backward.
+#[inline]
+fn for_each_flagged<const N: usize>(
+    words: &[[u64; N]],
+    plane: usize,
+    oct: &Octant,
+    base: i64,
+    cols: (i64, i64),
+    mut f: impl FnMut(usize),
+) {
+    let (a, b) = span(oct, base, cols.0, cols.1);
     if oct.minor > 0 {
         for k in a / 64..=b / 64 {
             let mut m = masked(words, plane, k, a, b);
             while m != 0 {
-                let p = (k * 64 + m.trailing_zeros() as usize) as i64;
-                push_run(runs, p - base, p - base);
+                f(k * 64 + m.trailing_zeros() as usize);
                 m &= m - 1;
             }
         }
@@ -155,8 +171,7 @@ pub(crate) fn push_flagged<const N: usize>(
             let mut m = masked(words, plane, k, a, b);
             while m != 0 {
                 let top = 63 - m.leading_zeros() as usize;
-                let p = (k * 64 + top) as i64;
-                push_run(runs, base - p, base - p);
+                f(k * 64 + top);
                 m &= !(1u64 << top);
             }
         }
@@ -385,30 +400,10 @@ impl<'a, F: FnMut(usize, Belief)> RowReader for SenseReader<'a, F> {
         let width = self.width;
         let (words, base, line) = unknown.maybe_unknown.line(oct, d);
         if v.0 <= v.1 {
-            // In ascending octant columns, as the cell-by-cell scan visits them: ascending
-            // positions on the line when the columns run forward along it, else descending.
-            let (a, b) = span(oct, base, v.0, v.1);
-            let idx = |p: usize| {
-                if oct.swap { line * width + p } else { p * width + line }
-            };
-            if oct.minor > 0 {
-                for k in a / 64..=b / 64 {
-                    let mut m = masked(words, 0, k, a, b);
-                    while m != 0 {
-                        self.learn(idx(k * 64 + m.trailing_zeros() as usize));
-                        m &= m - 1;
-                    }
-                }
-            } else {
-                for k in (a / 64..=b / 64).rev() {
-                    let mut m = masked(words, 0, k, a, b);
-                    while m != 0 {
-                        let top = 63 - m.leading_zeros() as usize;
-                        self.learn(idx(k * 64 + top));
-                        m &= !(1u64 << top);
-                    }
-                }
-            }
+            // In ascending octant columns, as the cell-by-cell scan visits them.
+            for_each_flagged(words, 0, oct, base, v, |p| {
+                self.learn(if oct.swap { line * width + p } else { p * width + line });
+            });
         }
         let truth_bits: &'a TruthBits = self.truth_bits;
         let (words, base, _) = truth_bits.occupied.line(oct, d);
