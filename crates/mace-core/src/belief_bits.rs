@@ -12,6 +12,11 @@
 //! — which columns are examined and visible — is the same code as the cell-by-cell one, so
 //! the gain is the same number exactly; a property test checks it.
 //!
+//! Sensing reads the same way ([`sense_bits`]): the truth's occupied cells ([`TruthBits`])
+//! block by bit scans, and the cells a robot may not know yet ([`UnknownBits`]) are the only
+//! visible ones it looks at, in the cell-by-cell scan's order; another property test checks
+//! that it learns what [`crate::sensing::sense`] learns.
+//!
 //! # Complexity
 //! [`BeliefBits::set`] is `O(1)`. A gain costs `O(S · (1 + len / 64) + B + range)` for the
 //! `S` stretches the scan examines (about one per octant row and interval), their length
