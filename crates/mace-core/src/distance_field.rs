@@ -515,6 +515,79 @@ mod tests {
         }
     }
 
+    /// Dijkstra over every legal move in integer units, with a binary heap: what the field
+    /// must equal unit for unit.
+    fn reference_units(
+        geom: &GridGeometry,
+        free: &[bool],
+        sources: &[Cell],
+        limit: Option<u32>,
+    ) -> Vec<u32> {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let mut dist = vec![UNREACHED; geom.len()];
+        let mut heap = BinaryHeap::new();
+        for &s in sources {
+            let i = geom.idx(s);
+            dist[i] = 0;
+            heap.push(Reverse((0u32, i)));
+        }
+        while let Some(Reverse((d, u))) = heap.pop() {
+            if d != dist[u] || limit.is_some_and(|l| d > l) {
+                continue;
+            }
+            let c = geom.cell(u);
+            for (k, &(dx, dy)) in crate::grid::NEIGHBORS_8.iter().enumerate() {
+                let Some(v) = geom.try_idx(Cell::new(c.x + dx, c.y + dy)) else { continue };
+                if !free[v] {
+                    continue;
+                }
+                if k >= 4 {
+                    let a = geom.try_idx(Cell::new(c.x + dx, c.y));
+                    let b = geom.try_idx(Cell::new(c.x, c.y + dy));
+                    if !(a.is_some_and(|a| free[a]) && b.is_some_and(|b| free[b])) {
+                        continue;
+                    }
+                }
+                let nd = d + if k < 4 { STRAIGHT } else { DIAGONAL };
+                if nd < dist[v] {
+                    dist[v] = nd;
+                    heap.push(Reverse((nd, v)));
+                }
+            }
+        }
+        dist
+    }
+
+    proptest! {
+        /// The two-queue search gives every cell the distance of a binary-heap Dijkstra, unit
+        /// for unit, from passable and impassable sources, with and without a limit.
+        #[test]
+        fn units_equal_a_binary_heap_dijkstra(
+            w in 1u32..40, h in 1u32..40, seed in any::<u64>(), density in 0u64..60,
+            sources in proptest::collection::vec((0u32..40, 0u32..40), 1..4),
+            limit in proptest::option::of(0u32..3000),
+        ) {
+            let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
+            let mut st = seed | 1;
+            let free: Vec<bool> = (0..geom.len()).map(|_| {
+                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+                st % 100 >= density
+            }).collect();
+            let sources: Vec<Cell> =
+                sources.iter().map(|&(x, y)| Cell::new((x % w) as i32, (y % h) as i32)).collect();
+            let want = reference_units(&geom, &free, &sources, limit);
+            let mut f = DistanceField::new(&geom);
+            f.compute(|i| free[i], &sources, limit.map(|l| f64::from(l) / f64::from(STRAIGHT)));
+            for i in 0..geom.len() {
+                // Beyond the limit the field may hold upper bounds; within it, exact values.
+                if limit.is_none_or(|l| want[i] <= l) {
+                    prop_assert_eq!(f.units(i), want[i], "cell {}", i);
+                }
+            }
+        }
+    }
+
     #[test]
     fn multi_source_and_limit() {
         let geom = GridGeometry::new(10, 1, 1.0, [0.0, 0.0]).unwrap();
