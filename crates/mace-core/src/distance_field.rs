@@ -579,10 +579,10 @@ mod tests {
             let want = reference_units(&geom, &free, &sources, limit);
             let mut f = DistanceField::new(&geom);
             f.compute(|i| free[i], &sources, limit.map(|l| f64::from(l) / f64::from(STRAIGHT)));
-            for i in 0..geom.len() {
+            for (i, &units) in want.iter().enumerate() {
                 // Beyond the limit the field may hold upper bounds; within it, exact values.
-                if limit.is_none_or(|l| want[i] <= l) {
-                    prop_assert_eq!(f.units(i), want[i], "cell {}", i);
+                if limit.is_none_or(|l| units <= l) {
+                    prop_assert_eq!(f.units(i), units, "cell {}", i);
                 }
             }
         }
