@@ -466,6 +466,20 @@ mod tests {
     use crate::paths::{PathScratch, dijkstra, path_length_cells};
     use proptest::prelude::*;
 
+    /// A random grid: each cell blocked with probability `density` / 100 (xorshift from
+    /// `seed`).
+    fn random_free(geom: &GridGeometry, seed: u64, density: u64) -> Vec<bool> {
+        let mut st = seed | 1;
+        (0..geom.len())
+            .map(|_| {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                st % 100 >= density
+            })
+            .collect()
+    }
+
     proptest! {
         #[test]
         fn close_to_the_exact_field(
@@ -473,11 +487,7 @@ mod tests {
             sx in 0u32..24, sy in 0u32..24, tx in 0u32..24, ty in 0u32..24,
         ) {
             let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
-            let mut st = seed | 1;
-            let free: Vec<bool> = (0..geom.len()).map(|_| {
-                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
-                st % 100 >= density
-            }).collect();
+            let free = random_free(&geom, seed, density);
             let src = Cell::new((sx % w) as i32, (sy % h) as i32);
             let pass = |i: usize| free[i];
             let mut exact = PathScratch::new(&geom);
@@ -569,11 +579,7 @@ mod tests {
             limit in proptest::option::of(0u32..3000),
         ) {
             let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
-            let mut st = seed | 1;
-            let free: Vec<bool> = (0..geom.len()).map(|_| {
-                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
-                st % 100 >= density
-            }).collect();
+            let free = random_free(&geom, seed, density);
             let sources: Vec<Cell> =
                 sources.iter().map(|&(x, y)| Cell::new((x % w) as i32, (y % h) as i32)).collect();
             let want = reference_units(&geom, &free, &sources, limit);
@@ -655,11 +661,7 @@ mod tests {
                 (proptest::collection::vec((0u32..20, 0u32..20), 0..6), 0u32..4), 1..6),
         ) {
             let geom = GridGeometry::new(w, h, 1.0, [0.0, 0.0]).unwrap();
-            let mut st = seed | 1;
-            let mut free: Vec<bool> = (0..geom.len()).map(|_| {
-                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
-                st % 100 >= density
-            }).collect();
+            let mut free = random_free(&geom, seed, density);
             let sources: Vec<Cell> =
                 sources.iter().map(|&(x, y)| Cell::new((x % w) as i32, (y % h) as i32)).collect();
             let mut f = DistanceField::new(&geom);
